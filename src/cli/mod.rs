@@ -1,0 +1,50 @@
+//! The command-line layer: one file per subcommand, each `run(args) -> anyhow::Result<ExitCode>`.
+//! No image maths here: arguments become library options, results become output.
+
+mod common;
+mod compare;
+mod pattern;
+mod yuv;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// Sampling and perspective, for real: colour inversion, image comparison, test patterns.
+#[derive(Debug, Parser)]
+#[command(name = "toolkit", version, about, max_term_width = 100)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Invert colours the lecture's way: to Y'UV, set Y, negate U and V, back, clamp.
+    YuvInvert(yuv::InvertArgs),
+    /// Print the Y'UV matrix pairs and their measured RGB→YUV→RGB round-trip error.
+    YuvMatrices(yuv::MatricesArgs),
+    /// Measure how different two images are: RMSE, PSNR, max difference, SSIM, blurred Oklab.
+    Compare(compare::Args),
+    /// Render an analytic test image: zone plate, checkerboard, ramp, colour wheel.
+    Pattern(pattern::Args),
+}
+
+/// Parse the command line and run the chosen subcommand.
+pub fn run() -> anyhow::Result<ExitCode> {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(err) => {
+            // Help and version are not errors; bad arguments exit 2 like every other error.
+            let code = if err.use_stderr() { 2 } else { 0 };
+            let _ = err.print();
+            return Ok(ExitCode::from(code));
+        }
+    };
+    match cli.command {
+        Command::YuvInvert(args) => yuv::run_invert(args),
+        Command::YuvMatrices(args) => yuv::run_matrices(args),
+        Command::Compare(args) => compare::run(args),
+        Command::Pattern(args) => pattern::run(args),
+    }
+}

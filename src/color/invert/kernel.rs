@@ -1,0 +1,219 @@
+//! Running the inversion over a whole image: dispatch on the pixel layout, the fused 8-bit kernel,
+//! grey images through a table, and the parallel split into bands of rows.
+
+use image::DynamicImage;
+use rayon::prelude::*;
+
+use super::pixel::{self, Flags};
+use super::{ClampMode, ClampStats, InvertError, InvertOptions, Plan, Quantize, UNIT};
+
+/// Pixels per parallel work item: big enough to amortise scheduling, small enough to balance.
+const BAND_PIXELS: usize = 1 << 16;
+
+/// Invert `img` in place and report how many pixels were clamped.
+///
+/// 8- and 16-bit images are quantised (see [`Quantize`]), float images keep their precision.
+/// Alpha is never touched. A grey image stays grey (every mode maps greys to greys: the chroma of
+/// a grey is zero, checked per level); should a mode ever map some grey to a colour, the image is
+/// promoted to RGB rather than silently losing that colour.
+pub fn invert_image(img: &mut DynamicImage, options: &InvertOptions) -> Result<ClampStats, InvertError> {
+    Ok(invert_with_plan(img, &Plan::new(*options)?))
+}
+
+fn invert_with_plan(img: &mut DynamicImage, plan: &Plan) -> ClampStats {
+    let width = img.width() as usize;
+    let stats = match img {
+        DynamicImage::ImageRgb8(b) => rgb_u8::<3>(b, width, plan),
+        DynamicImage::ImageRgba8(b) => rgb_u8::<4>(b, width, plan),
+        DynamicImage::ImageRgb16(b) => rgb_levels::<u16, 3>(b, width, &pixel_fn(plan, 65535)),
+        DynamicImage::ImageRgba16(b) => rgb_levels::<u16, 4>(b, width, &pixel_fn(plan, 65535)),
+        DynamicImage::ImageRgb32F(b) => rgb_float::<3>(b, width, plan),
+        DynamicImage::ImageRgba32F(b) => rgb_float::<4>(b, width, plan),
+        DynamicImage::ImageLuma8(_)
+        | DynamicImage::ImageLumaA8(_)
+        | DynamicImage::ImageLuma16(_)
+        | DynamicImage::ImageLumaA16(_) => grey(img, width, plan),
+        other => {
+            // A layout added to `image` after this was written: go through float RGBA.
+            *other = DynamicImage::ImageRgba32F(other.to_rgba32f());
+            return invert_with_plan(other, plan);
+        }
+    };
+    stats
+}
+
+/// Integer samples as levels.
+trait Sample: Copy + Send + Sync {
+    fn level(self) -> u32;
+    fn from_level(v: u32) -> Self;
+}
+
+impl Sample for u8 {
+    fn level(self) -> u32 {
+        u32::from(self)
+    }
+    fn from_level(v: u32) -> Self {
+        v as u8
+    }
+}
+
+impl Sample for u16 {
+    fn level(self) -> u32 {
+        u32::from(self)
+    }
+    fn from_level(v: u32) -> Self {
+        v as u16
+    }
+}
+
+/// The per-pixel reference function for integer samples of full scale `max`.
+fn pixel_fn(plan: &Plan, max: u32) -> impl Fn([u32; 3]) -> ([u32; 3], Flags) + Sync + '_ {
+    let bias = plan.bias_int(i64::from(max));
+    let c_input = match plan.options.quantize {
+        Quantize::Truncate => pixel::c_input_table(max),
+        Quantize::Round => Vec::new(),
+    };
+    move |x| match plan.options.quantize {
+        Quantize::Round => pixel::exact(plan, &bias, i64::from(max), x),
+        Quantize::Truncate => pixel::c_compatible(plan, &c_input, max, x),
+    }
+}
+
+/// Split `buf` (rows of `width` pixels of `n` samples) into bands and merge their statistics.
+fn bands<T: Send>(
+    buf: &mut [T],
+    width: usize,
+    n: usize,
+    work: impl Fn(&mut [T]) -> ClampStats + Sync + Send,
+) -> ClampStats {
+    let rows = BAND_PIXELS.div_ceil(width).max(1);
+    buf.par_chunks_mut(rows * width * n)
+        .map(work)
+        .reduce(ClampStats::default, ClampStats::merge)
+}
+
+fn rgb_levels<T: Sample, const N: usize>(
+    buf: &mut [T],
+    width: usize,
+    f: &(impl Fn([u32; 3]) -> ([u32; 3], Flags) + Sync),
+) -> ClampStats {
+    bands(buf, width, N, |band| {
+        let mut s = ClampStats::default();
+        for px in band.chunks_exact_mut(N) {
+            let (out, flags) = f([px[0].level(), px[1].level(), px[2].level()]);
+            for c in 0..3 {
+                px[c] = T::from_level(out[c]);
+            }
+            pixel::count(flags, &mut s.below, &mut s.above);
+            s.out_of_gamut += u64::from(flags != 0);
+            s.pixels += 1;
+        }
+        s
+    })
+}
+
+/// 8-bit RGB(A): the fused exact kernel for the default clip-and-round, else the reference path.
+fn rgb_u8<const N: usize>(buf: &mut [u8], width: usize, plan: &Plan) -> ClampStats {
+    let bias = plan.bias_int(255);
+    let fits_i32 = (0..3).all(|c| {
+        let worst: i64 = plan.a_int[c].iter().map(|a| a.abs() * 255).sum::<i64>() + bias[c].abs();
+        worst < i64::from(i32::MAX)
+    });
+    if plan.options.quantize != Quantize::Round || plan.options.clamp != ClampMode::Clip || !fits_i32
+    {
+        return rgb_levels::<u8, N>(buf, width, &pixel_fn(plan, 255));
+    }
+    let a = plan.a_int.map(|row| row.map(|v| v as i32));
+    let bias = bias.map(|v| v as i32);
+    bands(buf, width, N, |band| fused_u8::<N>(band, &a, &bias))
+}
+
+/// The hot loop: three exact integer dot products per pixel, clamp, round, count — no tables, no
+/// branches, so it vectorises. Equal to `pixel::exact` for every input (tested).
+fn fused_u8<const N: usize>(band: &mut [u8], a: &[[i32; 3]; 3], bias: &[i32; 3]) -> ClampStats {
+    const TOP: i32 = 255 * UNIT as i32;
+    const HALF: i32 = UNIT as i32 / 2;
+    let mut below = [0u32; 3];
+    let mut above = [0u32; 3];
+    let mut out_of_gamut = 0u32;
+    // u32 counters cannot overflow: a band holds at most BAND_PIXELS + one row of pixels.
+    for px in band.chunks_exact_mut(N) {
+        let x = [i32::from(px[0]), i32::from(px[1]), i32::from(px[2])];
+        let mut any = false;
+        for c in 0..3 {
+            let v = bias[c] + a[c][0] * x[0] + a[c][1] * x[1] + a[c][2] * x[2];
+            let lo = v < 0;
+            let hi = v > TOP;
+            below[c] += u32::from(lo);
+            above[c] += u32::from(hi);
+            any |= lo | hi;
+            px[c] = ((v.clamp(0, TOP) + HALF) as u32 / UNIT as u32) as u8;
+        }
+        out_of_gamut += u32::from(any);
+    }
+    ClampStats {
+        pixels: (band.len() / N) as u64,
+        below: below.map(u64::from),
+        above: above.map(u64::from),
+        out_of_gamut: u64::from(out_of_gamut),
+    }
+}
+
+fn rgb_float<const N: usize>(buf: &mut [f32], width: usize, plan: &Plan) -> ClampStats {
+    bands(buf, width, N, |band| {
+        let mut s = ClampStats::default();
+        for px in band.chunks_exact_mut(N) {
+            let (out, flags) = pixel::float(plan, [px[0], px[1], px[2]]);
+            px[..3].copy_from_slice(&out);
+            pixel::count(flags, &mut s.below, &mut s.above);
+            s.out_of_gamut += u64::from(flags != 0);
+            s.pixels += 1;
+        }
+        s
+    })
+}
+
+/// Grey images: every level is mapped once through the RGB reference path into a table.
+fn grey(img: &mut DynamicImage, width: usize, plan: &Plan) -> ClampStats {
+    let max = if matches!(img, DynamicImage::ImageLuma8(_) | DynamicImage::ImageLumaA8(_)) {
+        255
+    } else {
+        65535
+    };
+    let f = pixel_fn(plan, max);
+    let table: Vec<([u32; 3], Flags)> = (0..=max).map(|l| f([l, l, l])).collect();
+    if table.iter().any(|(o, _)| o[0] != o[1] || o[1] != o[2]) {
+        *img = if img.color().has_alpha() {
+            DynamicImage::ImageRgba16(img.to_rgba16())
+        } else {
+            DynamicImage::ImageRgb16(img.to_rgb16())
+        };
+        return invert_with_plan(img, plan);
+    }
+    let lut: Vec<(u32, Flags)> = table.iter().map(|&(o, f)| (o[0], f)).collect();
+    match img {
+        DynamicImage::ImageLuma8(b) => grey_levels::<u8, 1>(b, width, &lut),
+        DynamicImage::ImageLumaA8(b) => grey_levels::<u8, 2>(b, width, &lut),
+        DynamicImage::ImageLuma16(b) => grey_levels::<u16, 1>(b, width, &lut),
+        DynamicImage::ImageLumaA16(b) => grey_levels::<u16, 2>(b, width, &lut),
+        _ => unreachable!("grey() is only called for grey layouts"),
+    }
+}
+
+fn grey_levels<T: Sample, const N: usize>(
+    buf: &mut [T],
+    width: usize,
+    lut: &[(u32, Flags)],
+) -> ClampStats {
+    bands(buf, width, N, |band| {
+        let mut s = ClampStats::default();
+        for px in band.chunks_exact_mut(N) {
+            let (out, flags) = lut[px[0].level() as usize];
+            px[0] = T::from_level(out);
+            pixel::count(flags, &mut s.below, &mut s.above);
+            s.out_of_gamut += u64::from(flags != 0);
+            s.pixels += 1;
+        }
+        s
+    })
+}

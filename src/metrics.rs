@@ -1,0 +1,1 @@
+//! Image difference metrics (being written).
