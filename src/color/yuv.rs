@@ -209,8 +209,11 @@ mod tests {
     #[test]
     fn round_trip_of_lecture_pair_is_measured() {
         let r = round_trip_error(Matrix::Lecture);
-        // Numbers from this exhaustive measurement, documented in the README.
-        assert!(r.max_abs_levels > 0.3 && r.max_abs_levels < 0.5, "{r:?}");
-        assert!(r.changed_colours > 0, "{r:?}");
+        // The exhaustive measurement documented in the README: the lecture's rounded pair moves
+        // colours by up to 0.094 of an 8-bit level (24 levels at 16 bits), never enough to change
+        // an 8-bit colour after rounding.
+        assert!((r.max_abs_levels - 0.09435).abs() < 1e-6, "{r:?}");
+        assert!((r.rms_levels - 0.02648).abs() < 1e-4, "{r:?}");
+        assert_eq!(r.changed_colours, 0, "{r:?}");
     }
 }

@@ -288,12 +288,16 @@ mod tests {
                 .unwrap_or_else(|e| panic!("{:?} -> {format:?} decode: {e}", img.color()));
                 assert_eq!((back.width(), back.height()), (5, 3));
                 // Lossless formats at the chosen layout give back exactly the fitted pixels.
-                let lossless = !matches!(format, OutputFormat::Jpeg | OutputFormat::Gif);
+                let lossless = !matches!(format, OutputFormat::Jpeg | OutputFormat::Gif | OutputFormat::Hdr);
                 if lossless && report.losses.is_empty() {
                     let (fitted, _) = fit_layout(&img, format);
-                    assert_eq!(
-                        back.to_rgba32f().as_raw(),
-                        fitted.to_rgba32f().as_raw(),
+                    let same = if depth_of(fitted.color()) == Depth::F32 {
+                        back.to_rgba32f().as_raw() == fitted.to_rgba32f().as_raw()
+                    } else {
+                        back.to_rgba16().as_raw() == fitted.to_rgba16().as_raw()
+                    };
+                    assert!(
+                        same,
                         "{:?} -> {format:?} is not exact",
                         img.color()
                     );

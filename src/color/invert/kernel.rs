@@ -217,3 +217,96 @@ fn grey_levels<T: Sample, const N: usize>(
         s
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::color::invert::LumaMode;
+    use crate::color::yuv::Matrix;
+    use rand::{Rng, SeedableRng};
+
+    fn all_options() -> Vec<InvertOptions> {
+        let mut v = Vec::new();
+        for matrix in Matrix::ALL {
+            for luma in [LumaMode::Set(0.5), LumaMode::Set(0.2), LumaMode::Keep] {
+                for clamp in [ClampMode::Clip, ClampMode::PreserveHue] {
+                    for quantize in [Quantize::Round, Quantize::Truncate] {
+                        v.push(InvertOptions {
+                            matrix,
+                            luma,
+                            clamp,
+                            quantize,
+                        });
+                    }
+                }
+            }
+        }
+        v
+    }
+
+    /// Every grey and a million seeded random colours, as one RGB8 image.
+    fn test_image() -> image::RgbImage {
+        let mut rng = rand::rngs::StdRng::seed_from_u64(7);
+        let (w, h) = (1000u32, 1001u32);
+        let mut img = image::RgbImage::new(w, h);
+        for (i, p) in img.pixels_mut().enumerate() {
+            p.0 = if i < 256 {
+                [i as u8; 3]
+            } else {
+                rng.random()
+            };
+        }
+        img
+    }
+
+    #[test]
+    fn fused_kernel_equals_the_reference_for_every_pixel() {
+        let src = test_image();
+        for options in all_options() {
+            let plan = Plan::new(options).unwrap();
+            let mut fused = DynamicImage::ImageRgb8(src.clone());
+            let stats = invert_with_plan(&mut fused, &plan);
+            let f = pixel_fn(&plan, 255);
+            let mut expect = ClampStats::default();
+            for (a, b) in src.pixels().zip(fused.as_rgb8().unwrap().pixels()) {
+                let (out, flags) = f(a.0.map(u32::from));
+                assert_eq!(out.map(|v| v as u8), b.0, "{options:?} at {:?}", a.0);
+                pixel::count(flags, &mut expect.below, &mut expect.above);
+                expect.out_of_gamut += u64::from(flags != 0);
+                expect.pixels += 1;
+            }
+            assert_eq!(stats, expect, "{options:?}");
+        }
+    }
+
+    #[test]
+    fn rgba_keeps_alpha_and_matches_rgb() {
+        let src = test_image();
+        let mut rgba = DynamicImage::ImageRgb8(src.clone()).to_rgba8();
+        for (i, p) in rgba.pixels_mut().enumerate() {
+            p.0[3] = (i * 7) as u8;
+        }
+        let alpha: Vec<u8> = rgba.pixels().map(|p| p.0[3]).collect();
+        let mut a = DynamicImage::ImageRgba8(rgba);
+        let mut b = DynamicImage::ImageRgb8(src);
+        let opts = InvertOptions::default();
+        assert_eq!(invert_image(&mut a, &opts), invert_image(&mut b, &opts));
+        let a = a.as_rgba8().unwrap();
+        assert!(a.pixels().zip(&alpha).all(|(p, &al)| p.0[3] == al));
+        assert!(a.pixels().zip(b.as_rgb8().unwrap().pixels()).all(|(p, q)| p.0[..3] == q.0));
+    }
+
+    #[test]
+    fn every_mode_maps_greys_to_greys() {
+        for options in all_options() {
+            let plan = Plan::new(options).unwrap();
+            for max in [255, 65535] {
+                let f = pixel_fn(&plan, max);
+                for l in 0..=max {
+                    let (o, _) = f([l, l, l]);
+                    assert!(o[0] == o[1] && o[1] == o[2], "{options:?} max {max} level {l}: {o:?}");
+                }
+            }
+        }
+    }
+}
