@@ -44,7 +44,10 @@ impl Pattern {
 
     /// The pattern a command-line name stands for.
     pub fn from_name(name: &str) -> Option<Pattern> {
-        Pattern::ALL.iter().find(|(n, _)| *n == name).map(|&(_, p)| p)
+        Pattern::ALL
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|&(_, p)| p)
     }
 }
 
@@ -89,7 +92,14 @@ pub enum PatternError {
 
 /// The linear-light colour of `pattern` at the continuous point `(x, y)` of a `width`×`height`
 /// image (pixel `(i, j)` covers `[i, i+1) × [j, j+1)`, its centre is `(i + 0.5, j + 0.5)`).
-pub fn linear_rgb(pattern: Pattern, x: f64, y: f64, width: u32, height: u32, cell: u32) -> [f64; 3] {
+pub fn linear_rgb(
+    pattern: Pattern,
+    x: f64,
+    y: f64,
+    width: u32,
+    height: u32,
+    cell: u32,
+) -> [f64; 3] {
     let (w, h) = (f64::from(width), f64::from(height));
     match pattern {
         Pattern::ZonePlate => {
@@ -121,7 +131,11 @@ pub fn linear_rgb(pattern: Pattern, x: f64, y: f64, width: u32, height: u32, cel
             let hue = dy.atan2(dx).to_degrees() as f32;
             let rgb: Srgb<f32> = Hsv::new(hue, r as f32, 1.0).into_color();
             let lin: LinSrgb<f32> = rgb.into_linear();
-            [f64::from(lin.red), f64::from(lin.green), f64::from(lin.blue)]
+            [
+                f64::from(lin.red),
+                f64::from(lin.green),
+                f64::from(lin.blue),
+            ]
         }
     }
 }
@@ -161,11 +175,21 @@ pub fn render(pattern: Pattern, opts: PatternOptions) -> Result<DynamicImage, Pa
     let encode = |v: f32, max: f32| (srgb::encode(v.clamp(0.0, 1.0)) * max).round();
     let (width, height) = (opts.width, opts.height);
     Ok(if opts.sixteen_bit {
-        let raw = linear.iter().flat_map(|p| p.map(|v| encode(v, 65535.0) as u16)).collect();
-        DynamicImage::ImageRgb16(ImageBuffer::<Rgb<u16>, _>::from_raw(width, height, raw).expect("size matches"))
+        let raw = linear
+            .iter()
+            .flat_map(|p| p.map(|v| encode(v, 65535.0) as u16))
+            .collect();
+        DynamicImage::ImageRgb16(
+            ImageBuffer::<Rgb<u16>, _>::from_raw(width, height, raw).expect("size matches"),
+        )
     } else {
-        let raw = linear.iter().flat_map(|p| p.map(|v| encode(v, 255.0) as u8)).collect();
-        DynamicImage::ImageRgb8(ImageBuffer::<Rgb<u8>, _>::from_raw(width, height, raw).expect("size matches"))
+        let raw = linear
+            .iter()
+            .flat_map(|p| p.map(|v| encode(v, 255.0) as u8))
+            .collect();
+        DynamicImage::ImageRgb8(
+            ImageBuffer::<Rgb<u8>, _>::from_raw(width, height, raw).expect("size matches"),
+        )
     })
 }
 
@@ -184,7 +208,10 @@ mod tests {
     #[test]
     fn zone_plate_is_white_at_the_centre_and_oscillates_at_nyquist_at_the_edge() {
         let n = 256;
-        assert_eq!(linear_rgb(Pattern::ZonePlate, 128.0, 128.0, n, n, 8), [1.0; 3]);
+        assert_eq!(
+            linear_rgb(Pattern::ZonePlate, 128.0, 128.0, n, n, 8),
+            [1.0; 3]
+        );
         // Local frequency at radius r is r / n cycles per pixel: 0.5 at r = n / 2.
         let f = |x: f64| linear_rgb(Pattern::ZonePlate, 128.0 + x, 128.0, n, n, 8)[0];
         let phase = |x: f64| PI * x * x / f64::from(n);
@@ -196,7 +223,14 @@ mod tests {
 
     #[test]
     fn checkerboard_cells_are_exactly_black_and_white() {
-        let img = render(Pattern::Checkerboard, PatternOptions { cell: 2, ..opts(4, 4) }).unwrap();
+        let img = render(
+            Pattern::Checkerboard,
+            PatternOptions {
+                cell: 2,
+                ..opts(4, 4)
+            },
+        )
+        .unwrap();
         let img = img.to_rgb8();
         assert_eq!(img.get_pixel(0, 0).0, [0; 3]);
         assert_eq!(img.get_pixel(1, 1).0, [0; 3]);
@@ -212,7 +246,10 @@ mod tests {
             // Pixel centre x + 0.5 of 256: encoded (x + 0.5) / 256 * 255.
             let expect = ((x as f64 + 0.5) / 256.0 * 255.0).round() as u8;
             let got = img.get_pixel(x, 0).0;
-            assert!(got[0].abs_diff(expect) <= 1 && got[0] == got[1] && got[1] == got[2], "{x}: {got:?}");
+            assert!(
+                got[0].abs_diff(expect) <= 1 && got[0] == got[1] && got[1] == got[2],
+                "{x}: {got:?}"
+            );
             assert_eq!(img.get_pixel(x, 1).0[1..], [0, 0]);
         }
     }
@@ -229,7 +266,14 @@ mod tests {
     fn supersampling_box_averages_in_linear_light() {
         // A 1-pixel-wide ramp sampled 2x2: samples at x = 0.25 and 0.75, encoded values 0.25 and
         // 0.75, averaged as linear light, then encoded once.
-        let img = render(Pattern::Ramp, PatternOptions { supersample: 2, ..opts(1, 4) }).unwrap();
+        let img = render(
+            Pattern::Ramp,
+            PatternOptions {
+                supersample: 2,
+                ..opts(1, 4)
+            },
+        )
+        .unwrap();
         let mean = (srgb::decode(0.25) + srgb::decode(0.75)) / 2.0;
         let expect = (srgb::encode(mean) * 255.0).round() as u8;
         assert_eq!(expect, 146);
@@ -244,7 +288,14 @@ mod tests {
 
     #[test]
     fn sixteen_bit_output_keeps_sixteen_bits() {
-        let img = render(Pattern::Ramp, PatternOptions { sixteen_bit: true, ..opts(1024, 4) }).unwrap();
+        let img = render(
+            Pattern::Ramp,
+            PatternOptions {
+                sixteen_bit: true,
+                ..opts(1024, 4)
+            },
+        )
+        .unwrap();
         let img = img.as_rgb16().unwrap();
         let distinct: std::collections::BTreeSet<u16> = img.pixels().map(|p| p.0[0]).collect();
         assert!(distinct.len() > 1000, "{}", distinct.len());

@@ -33,7 +33,10 @@ pub struct Args {
 fn parse_pattern(s: &str) -> Result<Pattern, String> {
     Pattern::from_name(s).ok_or_else(|| {
         let names: Vec<_> = Pattern::ALL.iter().map(|(n, _)| *n).collect();
-        format!("unknown pattern '{s}': expected one of {}", names.join(", "))
+        format!(
+            "unknown pattern '{s}': expected one of {}",
+            names.join(", ")
+        )
     })
 }
 

@@ -12,14 +12,21 @@ use super::common::{InputOptions, OutputOptions, print_json};
 
 /// Arguments of `toolkit yuv-invert`.
 #[derive(Debug, clap::Args)]
-#[command(after_help = "With no IN and OUT, inverts the built-in 512x512 colour wheel into yuv-invert.png.\n\
-Quantisation rounds to nearest (halves up) on exact arithmetic; --truncate reproduces the lecture's C bit for bit.")]
+#[command(
+    after_help = "With no IN and OUT, inverts the built-in 512x512 colour wheel into yuv-invert.png.\n\
+Quantisation rounds to nearest (halves up) on exact arithmetic; --truncate reproduces the lecture's C bit for bit."
+)]
 pub struct InvertArgs {
     /// Input image and output image (`-` for standard input/output).
     #[arg(value_name = "IN OUT", num_args = 0..=2)]
     paths: Vec<String>,
     /// Set every pixel's Y to this value (the lecture: 0.5).
-    #[arg(long, value_name = "VALUE", default_value_t = 0.5, conflicts_with = "keep_luma")]
+    #[arg(
+        long,
+        value_name = "VALUE",
+        default_value_t = 0.5,
+        conflicts_with = "keep_luma"
+    )]
     luma: f64,
     /// Keep each pixel's own Y: invert chroma only.
     #[arg(long)]
@@ -101,7 +108,9 @@ pub fn run_invert(args: InvertArgs) -> anyhow::Result<ExitCode> {
     let (input, output) = match args.paths.as_slice() {
         [] => ("<built-in colour wheel>", DEMO_OUT),
         [input, output] => (input.as_str(), output.as_str()),
-        [input] => anyhow::bail!("missing OUT after IN '{input}': expected `toolkit yuv-invert IN OUT`"),
+        [input] => {
+            anyhow::bail!("missing OUT after IN '{input}': expected `toolkit yuv-invert IN OUT`")
+        }
         _ => unreachable!("clap allows at most two paths"),
     };
     let mut img = if args.paths.is_empty() {
@@ -144,7 +153,11 @@ fn print_stats(s: &ClampStats) {
         }
         println!();
     }
-    println!("out of gamut    {} ({:.2}%)", s.out_of_gamut, pct(s.out_of_gamut));
+    println!(
+        "out of gamut    {} ({:.2}%)",
+        s.out_of_gamut,
+        pct(s.out_of_gamut)
+    );
 }
 
 /// Arguments of `toolkit yuv-matrices`.
@@ -178,7 +191,10 @@ pub fn run_matrices(args: MatricesArgs) -> anyhow::Result<ExitCode> {
         return Ok(ExitCode::SUCCESS);
     }
     println!("RGB -> YUV -> RGB over all 16,777,216 8-bit colours (errors in 8-bit levels):");
-    println!("{:<8} {:>14} {:>14} {:>18}", "matrix", "max |error|", "rms error", "colours changed");
+    println!(
+        "{:<8} {:>14} {:>14} {:>18}",
+        "matrix", "max |error|", "rms error", "colours changed"
+    );
     for r in &reports {
         let t = &r.round_trip;
         println!(

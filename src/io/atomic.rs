@@ -59,6 +59,9 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let target = dir.path().join("no/such/dir/out.png");
         let err = write_atomically(&target, b"x").unwrap_err().to_string();
-        assert!(err.contains("out.png") && err.contains("cannot write"), "{err}");
+        assert!(
+            err.contains("out.png") && err.contains("cannot write"),
+            "{err}"
+        );
     }
 }

@@ -134,7 +134,9 @@ mod tests {
     #[test]
     fn supported_list_names_every_format() {
         let list = OutputFormat::supported_list();
-        for name in ["png", "jpg", "gif", "bmp", "tiff", "webp", "ppm", "tga", "qoi", "hdr", "exr"] {
+        for name in [
+            "png", "jpg", "gif", "bmp", "tiff", "webp", "ppm", "tga", "qoi", "hdr", "exr",
+        ] {
             assert!(list.contains(name), "{name} missing from {list}");
         }
     }

@@ -147,7 +147,14 @@ mod tests {
             ReadOptions { max_pixels: 99 },
         )
         .unwrap_err();
-        assert!(matches!(err, ImageIoError::TooLarge { pixels: 100, max_pixels: 99, .. }));
+        assert!(matches!(
+            err,
+            ImageIoError::TooLarge {
+                pixels: 100,
+                max_pixels: 99,
+                ..
+            }
+        ));
         assert!(err.to_string().contains("--max-pixels"), "{err}");
     }
 

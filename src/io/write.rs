@@ -77,18 +77,23 @@ pub fn encode_image(
     let (fitted, losses) = fit_layout(img, format);
     let mut buf = Cursor::new(Vec::new());
     match format {
+        OutputFormat::Ppm | OutputFormat::Pgm if depth_of(fitted.color()) == Depth::U16 => {
+            write_pnm16(&mut buf, &fitted, format == OutputFormat::Ppm)
+        }
         OutputFormat::Ppm | OutputFormat::Pgm | OutputFormat::Pam => {
             let subtype = match format {
                 OutputFormat::Ppm => PnmSubtype::Pixmap(SampleEncoding::Binary),
                 OutputFormat::Pgm => PnmSubtype::Graymap(SampleEncoding::Binary),
                 _ => PnmSubtype::ArbitraryMap,
             };
-            PnmEncoder::new(&mut buf).with_subtype(subtype).write_image(
-                fitted.as_bytes(),
-                fitted.width(),
-                fitted.height(),
-                fitted.color().into(),
-            )?;
+            PnmEncoder::new(&mut buf)
+                .with_subtype(subtype)
+                .write_image(
+                    fitted.as_bytes(),
+                    fitted.width(),
+                    fitted.height(),
+                    fitted.color().into(),
+                )?;
         }
         OutputFormat::Jpeg => JpegEncoder::new_with_quality(&mut buf, JPEG_QUALITY).write_image(
             fitted.as_bytes(),
@@ -104,6 +109,23 @@ pub fn encode_image(
         losses,
     };
     Ok((buf.into_inner(), report))
+}
+
+/// 16-bit binary PPM (P6) or PGM (P5): a text header and big-endian samples (Netpbm's format).
+/// `image` writes these subtypes at 8 bits only, and only PAM at 16, so this one layout is written
+/// here rather than narrowing a 16-bit image for a format that holds 16 bits.
+fn write_pnm16(buf: &mut Cursor<Vec<u8>>, img: &DynamicImage, rgb: bool) {
+    let magic = if rgb { "P6" } else { "P5" };
+    let out = buf.get_mut();
+    out.extend_from_slice(format!("{magic}\n{} {}\n65535\n", img.width(), img.height()).as_bytes());
+    let samples: Vec<u16> = if rgb {
+        img.to_rgb16().into_raw()
+    } else {
+        img.to_luma16().into_raw()
+    };
+    for s in samples {
+        out.extend_from_slice(&s.to_be_bytes());
+    }
 }
 
 fn image_format(format: OutputFormat) -> ImageFormat {
@@ -145,11 +167,6 @@ fn fit_layout(img: &DynamicImage, format: OutputFormat) -> (DynamicImage, Vec<St
     let name = format!("{format:?}").to_uppercase();
     let mut losses = Vec::new();
 
-    let grey = !src.has_color() && format.holds_grey() && format != OutputFormat::Ppm;
-    let grey = grey || format == OutputFormat::Pgm;
-    if src.has_color() && format == OutputFormat::Pgm {
-        losses.push(format!("{name} holds grey only: colour converted to luma"));
-    }
     let alpha = src.has_alpha() && format.holds_alpha();
     if src.has_alpha() && !alpha {
         losses.push(format!("{name} has no alpha channel: alpha dropped"));
@@ -159,9 +176,20 @@ fn fit_layout(img: &DynamicImage, format: OutputFormat) -> (DynamicImage, Vec<St
         _ if float_only => Depth::F32,
         Depth::F32 if format.holds_float() => Depth::F32,
         Depth::F32 | Depth::U16 if format.holds_16_bit() => Depth::U16,
-        Depth::U8 => Depth::U8,
         _ => Depth::U8,
     };
+    if src.has_color() && format == OutputFormat::Pgm {
+        losses.push(format!("{name} holds grey only: colour converted to luma"));
+    }
+    // image writes BMP grey+alpha without the alpha, and TIFF grey+alpha and 16-bit PAM
+    // grey+alpha not at all: those go out as RGBA.
+    let grey_alpha_ok = match format {
+        OutputFormat::Bmp | OutputFormat::Tiff => false,
+        OutputFormat::Pam => depth == Depth::U8,
+        _ => true,
+    };
+    let grey = format == OutputFormat::Pgm
+        || (!src.has_color() && format.holds_grey() && (grey_alpha_ok || !alpha));
     let src_depth = depth_of(src);
     if src_depth == Depth::F32 && depth != Depth::F32 {
         losses.push(format!(
@@ -169,7 +197,9 @@ fn fit_layout(img: &DynamicImage, format: OutputFormat) -> (DynamicImage, Vec<St
             if depth == Depth::U16 { 16 } else { 8 }
         ));
     } else if src_depth == Depth::U16 && depth == Depth::U8 {
-        losses.push(format!("{name} holds 8 bits: 16-bit samples rounded to 8 bits"));
+        losses.push(format!(
+            "{name} holds 8 bits: 16-bit samples rounded to 8 bits"
+        ));
     }
     if format == OutputFormat::Jpeg {
         losses.push(format!("JPEG is lossy (quality {JPEG_QUALITY})"));
@@ -288,7 +318,10 @@ mod tests {
                 .unwrap_or_else(|e| panic!("{:?} -> {format:?} decode: {e}", img.color()));
                 assert_eq!((back.width(), back.height()), (5, 3));
                 // Lossless formats at the chosen layout give back exactly the fitted pixels.
-                let lossless = !matches!(format, OutputFormat::Jpeg | OutputFormat::Gif | OutputFormat::Hdr);
+                let lossless = !matches!(
+                    format,
+                    OutputFormat::Jpeg | OutputFormat::Gif | OutputFormat::Hdr
+                );
                 if lossless && report.losses.is_empty() {
                     let (fitted, _) = fit_layout(&img, format);
                     let same = if depth_of(fitted.color()) == Depth::F32 {
@@ -298,8 +331,10 @@ mod tests {
                     };
                     assert!(
                         same,
-                        "{:?} -> {format:?} is not exact",
-                        img.color()
+                        "{:?} -> {format:?} is not exact: {:?} vs {:?}",
+                        img.color(),
+                        &back.to_rgba16().as_raw()[..8],
+                        &fitted.to_rgba16().as_raw()[..8]
                     );
                 }
             }
@@ -312,10 +347,12 @@ mod tests {
         let (bytes, report) = encode_image(img, OutputFormat::Png).unwrap();
         assert_eq!(report.color, ColorType::Rgba16);
         assert!(report.losses.is_empty());
-        let back =
-            read_image_from_bytes(&bytes, &Location::parse("x.png"), ReadOptions::default())
-                .unwrap();
-        assert_eq!(back.as_rgba16().unwrap().as_raw(), img.as_rgba16().unwrap().as_raw());
+        let back = read_image_from_bytes(&bytes, &Location::parse("x.png"), ReadOptions::default())
+            .unwrap();
+        assert_eq!(
+            back.as_rgba16().unwrap().as_raw(),
+            img.as_rgba16().unwrap().as_raw()
+        );
     }
 
     #[test]

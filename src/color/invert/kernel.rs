@@ -16,7 +16,10 @@ const BAND_PIXELS: usize = 1 << 16;
 /// Alpha is never touched. A grey image stays grey (every mode maps greys to greys: the chroma of
 /// a grey is zero, checked per level); should a mode ever map some grey to a colour, the image is
 /// promoted to RGB rather than silently losing that colour.
-pub fn invert_image(img: &mut DynamicImage, options: &InvertOptions) -> Result<ClampStats, InvertError> {
+pub fn invert_image(
+    img: &mut DynamicImage,
+    options: &InvertOptions,
+) -> Result<ClampStats, InvertError> {
     Ok(invert_with_plan(img, &Plan::new(*options)?))
 }
 
@@ -119,7 +122,9 @@ fn rgb_u8<const N: usize>(buf: &mut [u8], width: usize, plan: &Plan) -> ClampSta
         let worst: i64 = plan.a_int[c].iter().map(|a| a.abs() * 255).sum::<i64>() + bias[c].abs();
         worst < i64::from(i32::MAX)
     });
-    if plan.options.quantize != Quantize::Round || plan.options.clamp != ClampMode::Clip || !fits_i32
+    if plan.options.quantize != Quantize::Round
+        || plan.options.clamp != ClampMode::Clip
+        || !fits_i32
     {
         return rgb_levels::<u8, N>(buf, width, &pixel_fn(plan, 255));
     }
@@ -175,7 +180,10 @@ fn rgb_float<const N: usize>(buf: &mut [f32], width: usize, plan: &Plan) -> Clam
 
 /// Grey images: every level is mapped once through the RGB reference path into a table.
 fn grey(img: &mut DynamicImage, width: usize, plan: &Plan) -> ClampStats {
-    let max = if matches!(img, DynamicImage::ImageLuma8(_) | DynamicImage::ImageLumaA8(_)) {
+    let max = if matches!(
+        img,
+        DynamicImage::ImageLuma8(_) | DynamicImage::ImageLumaA8(_)
+    ) {
         255
     } else {
         65535
@@ -250,11 +258,7 @@ mod tests {
         let (w, h) = (1000u32, 1001u32);
         let mut img = image::RgbImage::new(w, h);
         for (i, p) in img.pixels_mut().enumerate() {
-            p.0 = if i < 256 {
-                [i as u8; 3]
-            } else {
-                rng.random()
-            };
+            p.0 = if i < 256 { [i as u8; 3] } else { rng.random() };
         }
         img
     }
@@ -293,7 +297,11 @@ mod tests {
         assert_eq!(invert_image(&mut a, &opts), invert_image(&mut b, &opts));
         let a = a.as_rgba8().unwrap();
         assert!(a.pixels().zip(&alpha).all(|(p, &al)| p.0[3] == al));
-        assert!(a.pixels().zip(b.as_rgb8().unwrap().pixels()).all(|(p, q)| p.0[..3] == q.0));
+        assert!(
+            a.pixels()
+                .zip(b.as_rgb8().unwrap().pixels())
+                .all(|(p, q)| p.0[..3] == q.0)
+        );
     }
 
     #[test]
@@ -304,7 +312,10 @@ mod tests {
                 let f = pixel_fn(&plan, max);
                 for l in 0..=max {
                     let (o, _) = f([l, l, l]);
-                    assert!(o[0] == o[1] && o[1] == o[2], "{options:?} max {max} level {l}: {o:?}");
+                    assert!(
+                        o[0] == o[1] && o[1] == o[2],
+                        "{options:?} max {max} level {l}: {o:?}"
+                    );
                 }
             }
         }

@@ -158,8 +158,7 @@ impl Plan {
 
     /// The bias in 10⁻⁶ units of a level for samples whose full scale is `max`.
     pub fn bias_int(&self, max: i64) -> [i64; 3] {
-        self.bias
-            .map(|b| (b * (max * UNIT) as f64).round() as i64)
+        self.bias.map(|b| (b * (max * UNIT) as f64).round() as i64)
     }
 }
 

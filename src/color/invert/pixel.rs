@@ -83,14 +83,18 @@ pub(crate) fn c_compatible(plan: &Plan, input: &[f32], max: u32, x: [u32; 3]) ->
     let flags = flags_of(out.map(f64::from));
     let clamped = match plan.options.clamp {
         ClampMode::Clip => out.map(|o| o.clamp(0.0, 1.0)),
-        ClampMode::PreserveHue => preserve_hue(out.map(f64::from), plan.forward[0]).map(|o| o as f32),
+        ClampMode::PreserveHue => {
+            preserve_hue(out.map(f64::from), plan.forward[0]).map(|o| o as f32)
+        }
     };
     (clamped.map(|o| (o * max as f32) as u32), flags)
 }
 
 /// The `float` the lecture's C computes from each level: `p / 255.0` (for 16-bit, `p / 65535.0`).
 pub(crate) fn c_input_table(max: u32) -> Vec<f32> {
-    (0..=max).map(|l| (f64::from(l) / f64::from(max)) as f32).collect()
+    (0..=max)
+        .map(|l| (f64::from(l) / f64::from(max)) as f32)
+        .collect()
 }
 
 /// Float path: values kept in their own scale, transformed in f64, clamped, not quantised.
@@ -127,7 +131,10 @@ mod tests {
             assert!(((out[c] - g) - t * (v[c] - g)).abs() < 1e-12);
         }
         assert!(out.iter().all(|x| (0.0..=1.0).contains(x)));
-        assert!(out[0] == 1.0 || out[2] == 0.0, "touches the gamut boundary: {out:?}");
+        assert!(
+            out[0] == 1.0 || out[2] == 0.0,
+            "touches the gamut boundary: {out:?}"
+        );
     }
 
     #[test]
