@@ -266,3 +266,18 @@ fn bad_options_are_clear_errors() {
     );
     assert!(!dir.path("out.png").exists() && !dir.path("o.png").exists());
 }
+
+#[test]
+fn with_the_image_on_stdout_the_report_goes_to_stderr() {
+    let dir = Dir::new();
+    let input = dir.save("in.png", &row_rgb8(&[RED, GREEN]));
+    let out = toolkit(&dir)
+        .args(["yuv-invert", &input, "-", "--json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let img = image::load_from_memory(&out.stdout).expect("stdout is only the PNG");
+    assert_eq!(img.to_rgb8().get_pixel(1, 0).0, [255, 22, 255]);
+    let v: Value = serde_json::from_slice(&out.stderr).unwrap();
+    assert_eq!(v["stats"]["out_of_gamut"], 2);
+}

@@ -56,8 +56,16 @@ fn parse_format(s: &str) -> Result<OutputFormat, String> {
 
 /// Print `value` as pretty JSON on standard output.
 pub fn print_json(value: &impl serde::Serialize) -> anyhow::Result<()> {
+    write_json(&mut std::io::stdout(), value)
+}
+
+/// Write `value` as pretty JSON and a newline to `out`.
+pub fn write_json(
+    out: &mut dyn std::io::Write,
+    value: &impl serde::Serialize,
+) -> anyhow::Result<()> {
     let text = serde_json::to_string_pretty(value).context("cannot format JSON")?;
-    println!("{text}");
+    writeln!(out, "{text}").context("cannot write the report")?;
     Ok(())
 }
 

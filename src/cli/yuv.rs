@@ -1,5 +1,6 @@
 //! `toolkit yuv-invert` and `toolkit yuv-matrices`.
 
+use std::io::Write;
 use std::process::ExitCode;
 
 use clap::ValueEnum;
@@ -8,7 +9,7 @@ use toolkit::color::invert::{self, ClampMode, ClampStats, InvertOptions, LumaMod
 use toolkit::color::yuv::{self, Matrix};
 use toolkit::pattern::{self, Pattern, PatternOptions};
 
-use super::common::{InputOptions, OutputOptions, print_json};
+use super::common::{InputOptions, OutputOptions, print_json, write_json};
 
 /// Arguments of `toolkit yuv-invert`.
 #[derive(Debug, clap::Args)]
@@ -127,15 +128,24 @@ pub fn run_invert(args: InvertArgs) -> anyhow::Result<ExitCode> {
     };
     let stats = invert::invert_image(&mut img, &options)?;
     args.output.write(&img, output)?;
+    // When the image goes to standard output, the report goes to standard error.
+    let mut report: Box<dyn Write> = if output == "-" {
+        Box::new(std::io::stderr())
+    } else {
+        Box::new(std::io::stdout())
+    };
     if args.json {
-        print_json(&Report {
-            input,
-            output,
-            options,
-            stats,
-        })?;
+        write_json(
+            &mut report,
+            &Report {
+                input,
+                output,
+                options,
+                stats,
+            },
+        )?;
     } else if args.stats {
-        print_stats(&stats);
+        print_stats(&mut report, &stats)?;
     }
     if args.paths.is_empty() {
         eprintln!("toolkit: inverted the built-in colour wheel into {output}");
@@ -143,21 +153,22 @@ pub fn run_invert(args: InvertArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn print_stats(s: &ClampStats) {
+fn print_stats(out: &mut dyn Write, s: &ClampStats) -> std::io::Result<()> {
     let pct = |n: u64| 100.0 * n as f64 / s.pixels.max(1) as f64;
-    println!("pixels          {}", s.pixels);
+    writeln!(out, "pixels          {}", s.pixels)?;
     for (label, counts) in [("clamped below 0", &s.below), ("clamped above 1", &s.above)] {
-        print!("{label}");
+        write!(out, "{label}")?;
         for (name, &n) in ["R", "G", "B"].iter().zip(counts.iter()) {
-            print!("  {name} {n} ({:.2}%)", pct(n));
+            write!(out, "  {name} {n} ({:.2}%)", pct(n))?;
         }
-        println!();
+        writeln!(out)?;
     }
-    println!(
+    writeln!(
+        out,
         "out of gamut    {} ({:.2}%)",
         s.out_of_gamut,
         pct(s.out_of_gamut)
-    );
+    )
 }
 
 /// Arguments of `toolkit yuv-matrices`.
