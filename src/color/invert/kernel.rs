@@ -25,7 +25,7 @@ pub fn invert_image(
 
 fn invert_with_plan(img: &mut DynamicImage, plan: &Plan) -> ClampStats {
     let width = img.width() as usize;
-    let stats = match img {
+    match img {
         DynamicImage::ImageRgb8(b) => rgb_u8::<3>(b, width, plan),
         DynamicImage::ImageRgba8(b) => rgb_u8::<4>(b, width, plan),
         DynamicImage::ImageRgb16(b) => rgb_levels::<u16, 3>(b, width, &pixel_fn(plan, 65535)),
@@ -39,10 +39,9 @@ fn invert_with_plan(img: &mut DynamicImage, plan: &Plan) -> ClampStats {
         other => {
             // A layout added to `image` after this was written: go through float RGBA.
             *other = DynamicImage::ImageRgba32F(other.to_rgba32f());
-            return invert_with_plan(other, plan);
+            invert_with_plan(other, plan)
         }
-    };
-    stats
+    }
 }
 
 /// Integer samples as levels.

@@ -200,10 +200,9 @@ mod tests {
         })
         .unwrap();
         let k = [299_000, 587_000, 114_000];
-        for c in 0..3 {
-            for j in 0..3 {
-                let expect = k[j] - if c == j { UNIT } else { 0 };
-                assert_eq!(plan.a_int[c][j], expect);
+        for (c, row) in plan.a_int.iter().enumerate() {
+            for (j, (&got, &kj)) in row.iter().zip(&k).enumerate() {
+                assert_eq!(got, kj - if c == j { UNIT } else { 0 });
             }
         }
         assert_eq!(plan.bias_int(255), [127_500_000; 3]);
