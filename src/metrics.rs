@@ -1,1 +1,0 @@
-//! Image difference metrics (being written).
