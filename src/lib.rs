@@ -8,6 +8,8 @@
 //!   instrument every accuracy/time trade-off in this project is measured with.
 //! * [`pattern`]: analytic test images (zone plate, checkerboard, ramps, colour wheel) that show
 //!   aliasing, banding and gamut problems.
+//! * [`resample`]: reconstruction filters, edge modes, exact weight tables and `resize` (linear
+//!   light, premultiplied alpha, 8/16-bit and float).
 #![forbid(unsafe_code)]
 #![warn(missing_docs, missing_debug_implementations)]
 
@@ -15,3 +17,4 @@ pub mod color;
 pub mod io;
 pub mod metrics;
 pub mod pattern;
+pub mod resample;

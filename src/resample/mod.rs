@@ -1,0 +1,34 @@
+//! Resampling: reconstruction filters, edge modes, per-axis weight tables and `resize`.
+//!
+//! The pieces are separate because `rotate` and `convolve` reuse them:
+//!
+//! * [`Filter`] (`filter.rs`): the closed set of 1-D kernels with their support radius,
+//!   evaluated at any distance.
+//! * [`Edge`] (`edge.rs`): what a tap outside the image reads, as an index mapping per axis.
+//! * [`AxisWeights`] (`weights.rs`): for each output sample, the first source index and the
+//!   normalised weights, edges folded in, summing to exactly 1.0 in f32 in any order; the raw
+//!   kernel taps at any point ([`RawTaps`]) and the exact normalisation ([`unit_sum`]) are public
+//!   for samplers that are not axis-aligned.
+//! * [`resize`] (`resize.rs`, with the passes in `pass.rs` and the sample conversions in
+//!   `transfer.rs`): separable two-pass resizing in linear light with premultiplied alpha.
+//! * [`target`] (`size.rs`): the output size from a width, a height, a box with a [`Fit`], or a
+//!   scale.
+//!
+//! Conventions shared by all of them: pixel `i` covers `[i, i + 1)` with its centre at `i + 0.5`;
+//! kernels are functions of the distance in source pixels; shrinking stretches the kernel by the
+//! scale factor (antialiasing), enlarging does not (interpolation).
+
+mod edge;
+mod filter;
+mod pass;
+mod resize;
+mod size;
+mod transfer;
+mod weights;
+
+pub use edge::Edge;
+pub use filter::{Filter, FilterError, Sigma};
+pub use resize::{ResizeError, ResizeOptions, resize};
+pub use size::{Fit, Region, SizeError, SizeSpec, Target, target};
+pub use transfer::Colorspace;
+pub use weights::{AxisWeights, RawTaps, Taps, unit_sum};
