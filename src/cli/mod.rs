@@ -1,6 +1,7 @@
 //! The command-line layer: one file per subcommand, each `run(args) -> anyhow::Result<ExitCode>`.
 //! No image maths here: arguments become library options, results become output.
 
+mod bench;
 mod common;
 mod compare;
 mod pattern;
@@ -28,6 +29,8 @@ enum Command {
     Compare(compare::Args),
     /// Render an analytic test image: zone plate, checkerboard, ramp, colour wheel.
     Pattern(pattern::Args),
+    /// Time a library kernel in memory (no I/O), for side-by-side runs with peers.
+    Bench(bench::Args),
 }
 
 /// Parse the command line and run the chosen subcommand.
@@ -46,5 +49,6 @@ pub fn run() -> anyhow::Result<ExitCode> {
         Command::YuvMatrices(args) => yuv::run_matrices(args),
         Command::Compare(args) => compare::run(args),
         Command::Pattern(args) => pattern::run(args),
+        Command::Bench(args) => bench::run(args),
     }
 }

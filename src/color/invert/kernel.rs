@@ -2,6 +2,7 @@
 //! grey images through a table, and the parallel split into bands of rows.
 
 use image::DynamicImage;
+use multiversion::multiversion;
 use rayon::prelude::*;
 
 use super::pixel::{self, Flags};
@@ -117,8 +118,10 @@ fn rgb_levels<T: Sample, const N: usize>(
 /// 8-bit RGB(A): the fused exact kernel for the default clip-and-round, else the reference path.
 fn rgb_u8<const N: usize>(buf: &mut [u8], width: usize, plan: &Plan) -> ClampStats {
     let bias = plan.bias_int(255);
+    // The kernel forms `v + UNIT / 2` in i32: bound it over every input.
     let fits_i32 = (0..3).all(|c| {
-        let worst: i64 = plan.a_int[c].iter().map(|a| a.abs() * 255).sum::<i64>() + bias[c].abs();
+        let worst: i64 =
+            plan.a_int[c].iter().map(|a| a.abs() * 255).sum::<i64>() + bias[c].abs() + UNIT / 2;
         worst < i64::from(i32::MAX)
     });
     if plan.options.quantize != Quantize::Round
@@ -132,35 +135,164 @@ fn rgb_u8<const N: usize>(buf: &mut [u8], width: usize, plan: &Plan) -> ClampSta
     bands(buf, width, N, |band| fused_u8::<N>(band, &a, &bias))
 }
 
-/// The hot loop: three exact integer dot products per pixel, clamp, round, count — no tables, no
-/// branches, so it vectorises. Equal to `pixel::exact` for every input (tested).
+/// Pixels per block of the fused kernel: four 512-bit vectors of `i32`. Measured (on the
+/// 4096x4096 photo, AVX-512): 64 and 128 run alike, 32 and below get fully unrolled and lose
+/// the vector shape (2x slower).
+const BLOCK: usize = 64;
+/// Pixels per byte shuffle: 16 pixels of 3 (or 4) bytes go to 16 `u32` lanes and back.
+const LANES: usize = 16;
+
+/// The hot loop: three exact integer dot products per pixel, clamp, round, count.
+///
+/// Equal to `pixel::exact` for every input (tested), shaped so that LLVM vectorises it (checked
+/// on the disassembly and by `benches/yuv.rs`, not by faith). A block of [`BLOCK`] pixels is:
+///
+/// 1. unpacked 16 pixels at a time into `u32` lanes `R | G << 8 | B << 16` (two plain byte
+///    copies that LLVM turns into one byte permute), then split into planar `i32` arrays;
+/// 2. transformed: `v = bias + a·rgb` in units of 10⁻⁶ of a level, exact in `i32`;
+/// 3. checked as a whole: if every `v` is in `[0, TOP]` (one unsigned compare per value, as
+///    almost every block of a photo is) nothing needs clamping or counting; otherwise the
+///    block's values are counted into per-lane counters and clamped;
+/// 4. rounded (`(v + HALF) / UNIT`, a multiply by the reciprocal) and packed back.
+///
+/// `multiversion` compiles this same safe code for AVX-512 (with VBMI byte permutes), AVX2 and
+/// baseline x86-64 and picks one at run time.
+#[multiversion(targets(
+    "x86_64+avx512f+avx512bw+avx512vl+avx512dq+avx512vbmi+avx2+fma+bmi1+bmi2",
+    "x86_64+avx512f+avx512bw+avx512vl+avx512dq+avx2+fma+bmi1+bmi2",
+    "x86_64+avx2+fma+bmi1+bmi2",
+))]
 fn fused_u8<const N: usize>(band: &mut [u8], a: &[[i32; 3]; 3], bias: &[i32; 3]) -> ClampStats {
     const TOP: i32 = 255 * UNIT as i32;
     const HALF: i32 = UNIT as i32 / 2;
-    let mut below = [0u32; 3];
-    let mut above = [0u32; 3];
-    let mut out_of_gamut = 0u32;
-    // u32 counters cannot overflow: a band holds at most BAND_PIXELS + one row of pixels.
-    for px in band.chunks_exact_mut(N) {
-        let x = [i32::from(px[0]), i32::from(px[1]), i32::from(px[2])];
+    // Per-lane counters, touched only by blocks that need clamping. No overflow: a lane counts
+    // at most one pixel in BLOCK of a band, and a band is at most max(BAND_PIXELS, one row).
+    let mut below = [[0u32; BLOCK]; 3];
+    let mut above = [[0u32; BLOCK]; 3];
+    let mut out_of_gamut = [0u32; BLOCK];
+    let pixels = (band.len() / N) as u64;
+    let mut blocks = band.chunks_exact_mut(N * BLOCK);
+    for block in &mut blocks {
+        let mut w = [0u32; BLOCK];
+        for k in 0..BLOCK / LANES {
+            let (p, l) = (N * LANES * k, LANES * k);
+            unpack::<N>(&block[p..p + N * LANES], &mut w[l..l + LANES]);
+        }
+        let mut x = [[0i32; BLOCK]; 3];
+        for i in 0..BLOCK {
+            x[0][i] = (w[i] & 0xff) as i32;
+            x[1][i] = (w[i] >> 8 & 0xff) as i32;
+            x[2][i] = (w[i] >> 16 & 0xff) as i32;
+        }
+        let mut v = [[0i32; BLOCK]; 3];
+        let mut out_of_range = [0u32; BLOCK];
+        for c in 0..3 {
+            for i in 0..BLOCK {
+                let vc = bias[c] + a[c][0] * x[0][i] + a[c][1] * x[1][i] + a[c][2] * x[2][i];
+                // Negative values wrap to above TOP: one compare for both sides.
+                out_of_range[i] |= u32::from(vc as u32 > TOP as u32);
+                v[c][i] = vc;
+            }
+        }
+        if out_of_range.iter().fold(0, |acc, &o| acc | o) != 0 {
+            let mut any = [0u32; BLOCK];
+            for c in 0..3 {
+                for i in 0..BLOCK {
+                    let lo = u32::from(v[c][i] < 0);
+                    let hi = u32::from(v[c][i] > TOP);
+                    below[c][i] += lo;
+                    above[c][i] += hi;
+                    any[i] |= lo | hi;
+                    v[c][i] = v[c][i].clamp(0, TOP);
+                }
+            }
+            for i in 0..BLOCK {
+                out_of_gamut[i] += any[i];
+            }
+        }
+        let mut out = [0u32; BLOCK];
+        if N == 4 {
+            // Alpha rides along in the top byte, untouched.
+            for i in 0..BLOCK {
+                out[i] = w[i] & 0xff00_0000;
+            }
+        }
+        for (c, vc) in v.iter().enumerate() {
+            for i in 0..BLOCK {
+                out[i] |= ((vc[i] + HALF) as u32 / UNIT as u32) << (8 * c);
+            }
+        }
+        for k in 0..BLOCK / LANES {
+            let (p, l) = (N * LANES * k, LANES * k);
+            pack::<N>(&out[l..l + LANES], &mut block[p..p + N * LANES]);
+        }
+    }
+    let mut stats = ClampStats {
+        pixels,
+        below: below.map(|l| l.iter().map(|&n| u64::from(n)).sum()),
+        above: above.map(|l| l.iter().map(|&n| u64::from(n)).sum()),
+        out_of_gamut: out_of_gamut.iter().map(|&n| u64::from(n)).sum(),
+    };
+    for px in blocks.into_remainder().chunks_exact_mut(N) {
+        let x = [px[0], px[1], px[2]].map(i32::from);
         let mut any = false;
         for c in 0..3 {
             let v = bias[c] + a[c][0] * x[0] + a[c][1] * x[1] + a[c][2] * x[2];
-            let lo = v < 0;
-            let hi = v > TOP;
-            below[c] += u32::from(lo);
-            above[c] += u32::from(hi);
-            any |= lo | hi;
+            stats.below[c] += u64::from(v < 0);
+            stats.above[c] += u64::from(v > TOP);
+            any |= !(0..=TOP).contains(&v);
             px[c] = ((v.clamp(0, TOP) + HALF) as u32 / UNIT as u32) as u8;
         }
-        out_of_gamut += u32::from(any);
+        stats.out_of_gamut += u64::from(any);
     }
-    ClampStats {
-        pixels: (band.len() / N) as u64,
-        below: below.map(u64::from),
-        above: above.map(u64::from),
-        out_of_gamut: u64::from(out_of_gamut),
+    stats
+}
+
+/// [`LANES`] pixels of `N` bytes to `u32` lanes `R | G << 8 | B << 16 (| A << 24)`.
+#[inline(always)]
+fn unpack<const N: usize>(src: &[u8], dst: &mut [u32]) {
+    let dst: &mut [u32; LANES] = dst.try_into().expect("LANES lanes");
+    if N == 4 {
+        let src: &[u8; 4 * LANES] = src.try_into().expect("LANES RGBA pixels");
+        for (d, s) in dst.iter_mut().zip(src.chunks_exact(4)) {
+            *d = u32::from_le_bytes([s[0], s[1], s[2], s[3]]);
+        }
+        return;
     }
+    // RGB: spread to 4-byte slots first; LLVM turns both loops into one byte permute (VBMI).
+    let src: &[u8; 3 * LANES] = src.try_into().expect("LANES RGB pixels");
+    let mut bytes = [0u8; 4 * LANES];
+    for i in 0..LANES {
+        bytes[4 * i] = src[3 * i];
+        bytes[4 * i + 1] = src[3 * i + 1];
+        bytes[4 * i + 2] = src[3 * i + 2];
+    }
+    for (d, b) in dst.iter_mut().zip(bytes.chunks_exact(4)) {
+        *d = u32::from_le_bytes([b[0], b[1], b[2], b[3]]);
+    }
+}
+
+/// `u32` lanes `R | G << 8 | B << 16 (| A << 24)` back to [`LANES`] pixels of `N` bytes.
+#[inline(always)]
+fn pack<const N: usize>(src: &[u32], dst: &mut [u8]) {
+    let src: &[u32; LANES] = src.try_into().expect("LANES lanes");
+    if N == 4 {
+        let dst: &mut [u8; 4 * LANES] = dst.try_into().expect("LANES RGBA pixels");
+        for (d, s) in dst.chunks_exact_mut(4).zip(src) {
+            d.copy_from_slice(&s.to_le_bytes());
+        }
+        return;
+    }
+    // RGB: byte k of pixel i is lane i shifted right by 8k, truncated: LLVM lowers this to
+    // dword permutes, variable shifts and truncating stores, all in registers.
+    let dst: &mut [u8; 3 * LANES] = dst.try_into().expect("LANES RGB pixels");
+    let mut packed = [0u8; 3 * LANES];
+    for i in 0..LANES {
+        packed[3 * i] = src[i] as u8;
+        packed[3 * i + 1] = (src[i] >> 8) as u8;
+        packed[3 * i + 2] = (src[i] >> 16) as u8;
+    }
+    *dst = packed;
 }
 
 fn rgb_float<const N: usize>(buf: &mut [f32], width: usize, plan: &Plan) -> ClampStats {
