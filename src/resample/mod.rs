@@ -9,8 +9,9 @@
 //!   normalised weights, edges folded in, summing to exactly 1.0 in f32 in any order; the raw
 //!   kernel taps at any point ([`RawTaps`]) and the exact normalisation ([`unit_sum`]) are public
 //!   for samplers that are not axis-aligned.
-//! * [`resize`] (`resize.rs`, with the passes in `pass.rs` and the sample conversions in
-//!   `transfer.rs`): separable two-pass resizing in linear light with premultiplied alpha.
+//! * [`resize`] (`resize.rs`; the passes in `pass.rs`, their order, tasks and streaming in
+//!   `pipeline.rs` and `ring.rs`, the sample conversions in `transfer.rs`): separable two-pass
+//!   resizing in linear light with premultiplied alpha.
 //! * [`target`] (`size.rs`): the output size from a width, a height, a box with a [`Fit`], or a
 //!   scale.
 //!
@@ -21,7 +22,9 @@
 mod edge;
 mod filter;
 mod pass;
+mod pipeline;
 mod resize;
+mod ring;
 mod size;
 mod transfer;
 mod weights;

@@ -2,30 +2,28 @@
 //! with premultiplied alpha, for 8-bit, 16-bit and float images of 1 to 4 channels.
 //!
 //! The data path: stored samples → working f32 (sRGB-decoded unless `Colorspace::Srgb`, colour
-//! multiplied by alpha) → first pass → f32 intermediate → second pass → un-premultiplied,
-//! encoded and rounded exactly ([`super::transfer`]). Decoding is fused into whichever pass
-//! reads the image first when that is the horizontal one, and encoding into the last pass, so
-//! the image is never held in f32 except the one intermediate.
+//! multiplied by alpha) → first pass → second pass → un-premultiplied, encoded and rounded
+//! exactly ([`super::transfer`]). Decoding happens as the first pass reads a row and encoding as
+//! the last pass writes one; between the passes rows stream through a small ring buffer
+//! (`pipeline.rs`, `ring.rs`), so the image is never held in f32.
 //!
 //! An axis whose size and window do not change is not filtered at all: resizing to the same
 //! width copies each row (as Pillow and fast_image_resize do), so scale 1 is the identity for
 //! every filter, including the blurring ones (a blur is `convolve`'s job).
-//!
-//! **Pass order.** Both orders cost the same multiply-adds for uniform scaling, but not when the
-//! axes scale differently (100x4000 → 400x1000 is four times cheaper vertical-first), and the
-//! horizontal pass costs more per tap than the vertical one (it transposes its bands). The plan
-//! estimates both from the weight tables' tap counts and takes the cheaper ([`cost`]).
 //!
 //! **Alpha.** Colour is premultiplied before filtering and divided by the filtered alpha after,
 //! so transparent pixels contribute nothing, whatever colour they store; a pixel whose alpha
 //! rounds to 0 is stored as all zeros. [`Edge::Transparent`] on an image without alpha adds an
 //! alpha channel first, so the output always has one.
 
+use std::borrow::Cow;
+
 use image::{DynamicImage, ImageBuffer, Pixel};
 
 use super::edge::Edge;
 use super::filter::Filter;
-use super::pass::{Plane, Rows, horizontal, vertical};
+use super::pass::Rows;
+use super::pipeline::{self, Order, Passes};
 use super::size::Region;
 use super::transfer::{Codec, Colorspace, FloatCodec, IntCodec};
 use super::weights::AxisWeights;
@@ -75,8 +73,12 @@ pub enum ResizeError {
     },
     /// A source region that is empty or reaches outside the image.
     #[error(
-        "source region {region:?} is not inside the {width}x{height} image: expected a \
-         non-empty rectangle within it"
+        "source region {}x{} at ({}, {}) is not inside the {width}x{height} image: expected a \
+         non-empty rectangle within it",
+        region.width,
+        region.height,
+        region.x,
+        region.y
     )]
     Region {
         /// The region asked for.
@@ -91,6 +93,19 @@ pub enum ResizeError {
 /// Resize `img` as `opts` says. The output has the input's layout and depth (plus alpha for
 /// [`Edge::Transparent`]).
 pub fn resize(img: &DynamicImage, opts: &ResizeOptions) -> Result<DynamicImage, ResizeError> {
+    let (img, plan) = prepare(img, opts)?;
+    Ok(match plan {
+        Some(plan) => execute(&img, &plan),
+        None => img.into_owned(),
+    })
+}
+
+/// The image to filter (borrowed, or with alpha added for a transparent edge) and the plan, or
+/// no plan when nothing changes.
+fn prepare<'a>(
+    img: &'a DynamicImage,
+    opts: &ResizeOptions,
+) -> Result<(Cow<'a, DynamicImage>, Option<Plan>), ResizeError> {
     let (w, h) = (img.width(), img.height());
     if opts.width == 0 || opts.height == 0 {
         return Err(ResizeError::ZeroSize {
@@ -122,61 +137,64 @@ pub fn resize(img: &DynamicImage, opts: &ResizeOptions) -> Result<DynamicImage, 
     };
     let x = axis(w, opts.width, region.x, region.width);
     let y = axis(h, opts.height, region.y, region.height);
-    let img = match img {
-        DynamicImage::ImageLuma8(_) if opts.edge.is_transparent() => img.to_luma_alpha8().into(),
-        DynamicImage::ImageRgb8(_) if opts.edge.is_transparent() => img.to_rgba8().into(),
-        DynamicImage::ImageLuma16(_) if opts.edge.is_transparent() => img.to_luma_alpha16().into(),
-        DynamicImage::ImageRgb16(_) if opts.edge.is_transparent() => img.to_rgba16().into(),
-        DynamicImage::ImageRgb32F(_) if opts.edge.is_transparent() => img.to_rgba32f().into(),
-        _ => img.clone(),
+    let transparent = opts.edge.is_transparent();
+    let img: Cow<'a, DynamicImage> = match img {
+        DynamicImage::ImageLuma8(_) if transparent => Cow::Owned(img.to_luma_alpha8().into()),
+        DynamicImage::ImageRgb8(_) if transparent => Cow::Owned(img.to_rgba8().into()),
+        DynamicImage::ImageLuma16(_) if transparent => Cow::Owned(img.to_luma_alpha16().into()),
+        DynamicImage::ImageRgb16(_) if transparent => Cow::Owned(img.to_rgba16().into()),
+        DynamicImage::ImageRgb32F(_) if transparent => Cow::Owned(img.to_rgba32f().into()),
+        _ => Cow::Borrowed(img),
     };
     let passes = match (x, y) {
-        (Some(x), Some(y)) => Passes::Both(x, y),
+        (Some(x), Some(y)) => {
+            let order = Order::cheaper(&x, &y);
+            Passes::Both(x, y, order)
+        }
         (Some(x), None) => Passes::Horizontal(x),
         (None, Some(y)) => Passes::Vertical(y),
-        (None, None) => return Ok(img),
+        (None, None) => return Ok((img, None)),
     };
     let plan = Plan {
         passes,
         width: opts.width,
         height: opts.height,
-    };
-    // Each depth's tables are built on first use only (16-bit ones take a few milliseconds).
-    let c8 = || IntCodec::<u8>::new(opts.colorspace);
-    let c16 = || IntCodec::<u16>::new(opts.colorspace);
-    let cf = FloatCodec {
         colorspace: opts.colorspace,
     };
-    Ok(match &img {
-        DynamicImage::ImageLuma8(b) => run::<_, _, _, 1, 32>(b, &c8(), &plan).into(),
-        DynamicImage::ImageLumaA8(b) => run::<_, _, _, 2, 16>(b, &c8(), &plan).into(),
-        DynamicImage::ImageRgb8(b) => run::<_, _, _, 3, 8>(b, &c8(), &plan).into(),
-        DynamicImage::ImageRgba8(b) => run::<_, _, _, 4, 8>(b, &c8(), &plan).into(),
-        DynamicImage::ImageLuma16(b) => run::<_, _, _, 1, 32>(b, &c16(), &plan).into(),
-        DynamicImage::ImageLumaA16(b) => run::<_, _, _, 2, 16>(b, &c16(), &plan).into(),
-        DynamicImage::ImageRgb16(b) => run::<_, _, _, 3, 8>(b, &c16(), &plan).into(),
-        DynamicImage::ImageRgba16(b) => run::<_, _, _, 4, 8>(b, &c16(), &plan).into(),
-        DynamicImage::ImageRgb32F(b) => run::<_, _, _, 3, 8>(b, &cf, &plan).into(),
-        DynamicImage::ImageRgba32F(b) => run::<_, _, _, 4, 8>(b, &cf, &plan).into(),
-        // A layout added to `image` later: resize it as float RGBA.
-        other => run::<_, _, _, 4, 8>(&other.to_rgba32f(), &cf, &plan).into(),
-    })
+    Ok((img, Some(plan)))
 }
 
-/// The passes to run, with the weight tables of the axes that change.
-#[derive(Debug)]
-enum Passes {
-    Horizontal(AxisWeights),
-    Vertical(AxisWeights),
-    Both(AxisWeights, AxisWeights),
-}
-
-/// The passes and the output size.
+/// What to run and the output size.
 #[derive(Debug)]
 struct Plan {
     passes: Passes,
     width: u32,
     height: u32,
+    colorspace: Colorspace,
+}
+
+/// Runs `plan` over `img` in the layout's own depth and channel count.
+fn execute(img: &DynamicImage, plan: &Plan) -> DynamicImage {
+    // Each depth's tables are built on first use only (16-bit ones take a few milliseconds).
+    let c8 = || IntCodec::<u8>::new(plan.colorspace);
+    let c16 = || IntCodec::<u16>::new(plan.colorspace);
+    let cf = FloatCodec {
+        colorspace: plan.colorspace,
+    };
+    match img {
+        DynamicImage::ImageLuma8(b) => run::<_, _, _, 1, 32>(b, &c8(), plan).into(),
+        DynamicImage::ImageLumaA8(b) => run::<_, _, _, 2, 16>(b, &c8(), plan).into(),
+        DynamicImage::ImageRgb8(b) => run::<_, _, _, 3, 8>(b, &c8(), plan).into(),
+        DynamicImage::ImageRgba8(b) => run::<_, _, _, 4, 8>(b, &c8(), plan).into(),
+        DynamicImage::ImageLuma16(b) => run::<_, _, _, 1, 32>(b, &c16(), plan).into(),
+        DynamicImage::ImageLumaA16(b) => run::<_, _, _, 2, 16>(b, &c16(), plan).into(),
+        DynamicImage::ImageRgb16(b) => run::<_, _, _, 3, 8>(b, &c16(), plan).into(),
+        DynamicImage::ImageRgba16(b) => run::<_, _, _, 4, 8>(b, &c16(), plan).into(),
+        DynamicImage::ImageRgb32F(b) => run::<_, _, _, 3, 8>(b, &cf, plan).into(),
+        DynamicImage::ImageRgba32F(b) => run::<_, _, _, 4, 8>(b, &cf, plan).into(),
+        // A layout added to `image` later: resize it as float RGBA.
+        other => run::<_, _, _, 4, 8>(&other.to_rgba32f(), &cf, plan).into(),
+    }
 }
 
 /// Sample types the passes read and write.
@@ -193,76 +211,14 @@ struct ImageRows<'a, S, K> {
 }
 
 impl<S: Sample, K: Codec<S>, const C: usize> Rows<C> for ImageRows<'_, S, K> {
-    fn width(&self) -> usize {
-        self.width
-    }
-
-    #[inline]
-    fn load(&self, y: usize, out: &mut [[f32; C]], step: usize) {
-        let row = &self.samples[y * self.width * C..(y + 1) * self.width * C];
-        for (x, px) in row.chunks_exact(C).enumerate() {
-            let mut v = [0f32; C];
-            if C % 2 == 0 {
-                // Grey+alpha and RGBA: premultiply.
-                let a = self.codec.load_alpha(px[C - 1]);
-                for c in 0..C - 1 {
-                    v[c] = self.codec.load(px[c]) * a;
-                }
-                v[C - 1] = a;
-            } else {
-                for c in 0..C {
-                    v[c] = self.codec.load(px[c]);
-                }
-            }
-            out[x * step] = v;
-        }
+    fn load(&self, y: usize, xs: std::ops::Range<usize>, out: &mut [[f32; C]]) {
+        let row = y * self.width * C;
+        let span = &self.samples[row + xs.start * C..row + xs.end * C];
+        self.codec.load_row(span, out);
     }
 }
 
-/// Un-premultiplies and encodes one row of working values into stored samples.
-#[inline]
-fn encode_row<S: Sample, K: Codec<S>, const C: usize>(codec: &K, row: &[[f32; C]], out: &mut [S]) {
-    for (px, o) in row.iter().zip(out.chunks_exact_mut(C)) {
-        if C % 2 == 0 {
-            let a = px[C - 1];
-            let alpha = codec.store_alpha(a);
-            if alpha == S::default() || a <= 0.0 {
-                o.fill(S::default());
-            } else {
-                let inv = 1.0 / a;
-                for c in 0..C - 1 {
-                    o[c] = codec.store(px[c] * inv);
-                }
-                o[C - 1] = alpha;
-            }
-        } else {
-            for c in 0..C {
-                o[c] = codec.store(px[c]);
-            }
-        }
-    }
-}
-
-/// The relative cost of one horizontal tap to one vertical tap (the band transposition and the
-/// shorter runs), measured with `benches/resize.rs`.
-const HORIZONTAL_TAP: f64 = 1.5;
-/// The relative cost of decoding one pixel into a separate plane (the vertical-first path cannot
-/// fuse it) to one vertical tap.
-const DECODE: f64 = 8.0;
-
-/// Estimated cost of each order, `(horizontal first, vertical first)`, in vertical taps.
-fn cost(x: &AxisWeights, y: &AxisWeights) -> (f64, f64) {
-    let rows = y.used_range().len() as f64;
-    let (src_w, dst_w) = (x.src_len() as f64, x.dst_len() as f64);
-    let dst_h = y.dst_len() as f64;
-    let (hx, vy) = (x.tap_count() as f64 * HORIZONTAL_TAP, y.tap_count() as f64);
-    (
-        rows * hx + vy * dst_w,
-        DECODE * rows * src_w + vy * src_w + dst_h * hx,
-    )
-}
-
-/// Runs the plan over the samples of a `C`-channel image, horizontal bands of `B` rows.
+/// Runs the plan over a `C`-channel image, horizontal bands of `B` rows.
 fn run<P, S, K, const C: usize, const B: usize>(
     img: &ImageBuffer<P, Vec<S>>,
     codec: &K,
@@ -278,36 +234,13 @@ where
         width: img.width() as usize,
         codec,
     };
-    let (src_w, dst_w, dst_h) = (
-        img.width() as usize,
-        plan.width as usize,
-        plan.height as usize,
-    );
-    let mut out = vec![S::default(); dst_w * dst_h * C];
-    let encode = |row: &[[f32; C]], out: &mut [S]| encode_row(codec, row, out);
-    let copy = |row: &[[f32; C]], out: &mut [[f32; C]]| out.copy_from_slice(row);
-    match &plan.passes {
-        Passes::Horizontal(x) => {
-            horizontal::<C, B, _>(x, &source, 0, &mut out, dst_w * C, &encode);
-        }
-        Passes::Vertical(y) => {
-            let plane = Plane::load(&source, y.used_range());
-            vertical(y, &plane, &mut out, dst_w * C, &encode);
-        }
-        Passes::Both(x, y) => {
-            let (h_first, v_first) = cost(x, y);
-            let rows = y.used_range();
-            if h_first <= v_first {
-                let mut mid = Plane::zeroed(dst_w, rows.start, rows.len());
-                horizontal::<C, B, _>(x, &source, rows.start, &mut mid.data, dst_w, &copy);
-                vertical(y, &mid, &mut out, dst_w * C, &encode);
-            } else {
-                let plane = Plane::load(&source, rows);
-                let mut mid = Plane::zeroed(src_w, 0, dst_h);
-                vertical(y, &plane, &mut mid.data, src_w, &copy);
-                horizontal::<C, B, _>(x, &mid, 0, &mut out, dst_w * C, &encode);
-            }
-        }
-    }
+    let stride = plan.width as usize * C;
+    let mut out = vec![S::default(); stride * plan.height as usize];
+    let store = |row: &[[f32; C]], out: &mut [S]| codec.store_row(row, out);
+    pipeline::run::<S, C, B>(&plan.passes, &source, &mut out, stride, &store);
     ImageBuffer::from_raw(plan.width, plan.height, out).expect("sized by the plan")
 }
+
+#[cfg(test)]
+#[path = "resize_tests.rs"]
+mod tests;
