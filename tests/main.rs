@@ -4,6 +4,7 @@
 mod compare;
 mod io;
 mod pattern;
+mod resize;
 mod util;
 mod yuv;
 

@@ -4,7 +4,9 @@
 mod bench;
 mod common;
 mod compare;
+mod filters;
 mod pattern;
+mod resize;
 mod yuv;
 
 use std::process::ExitCode;
@@ -31,6 +33,10 @@ enum Command {
     Pattern(pattern::Args),
     /// Time a library kernel in memory (no I/O), for side-by-side runs with peers.
     Bench(bench::Args),
+    /// Resize an image: antialiased, in linear light, with premultiplied alpha.
+    Resize(resize::Args),
+    /// List the resampling filters with their support; --plot draws them.
+    Filters(filters::Args),
 }
 
 /// Parse the command line and run the chosen subcommand.
@@ -50,5 +56,7 @@ pub fn run() -> anyhow::Result<ExitCode> {
         Command::Compare(args) => compare::run(args),
         Command::Pattern(args) => pattern::run(args),
         Command::Bench(args) => bench::run(args),
+        Command::Resize(args) => resize::run(args),
+        Command::Filters(args) => filters::run(args),
     }
 }

@@ -3,7 +3,7 @@
 //! The pieces are separate because `rotate` and `convolve` reuse them:
 //!
 //! * [`Filter`] (`filter.rs`): the closed set of 1-D kernels with their support radius,
-//!   evaluated at any distance.
+//!   evaluated at any distance; [`plot_kernels`] (`plot.rs`) draws them.
 //! * [`Edge`] (`edge.rs`): what a tap outside the image reads, as an index mapping per axis.
 //! * [`AxisWeights`] (`weights.rs`): for each output sample, the first source index and the
 //!   normalised weights, edges folded in, summing to exactly 1.0 in f32 in any order; the raw
@@ -23,6 +23,7 @@ mod edge;
 mod filter;
 mod pass;
 mod pipeline;
+mod plot;
 mod resize;
 mod ring;
 mod size;
@@ -31,6 +32,7 @@ mod weights;
 
 pub use edge::Edge;
 pub use filter::{Filter, FilterError, Sigma};
+pub use plot::plot_kernels;
 pub use resize::{ResizeError, ResizeOptions, resize};
 pub use size::{Fit, Region, SizeError, SizeSpec, Target, target};
 pub use transfer::Colorspace;

@@ -1,6 +1,7 @@
 //! `resize` on the hard cases, with the numbers worked out by hand or by an independent f64
 //! computation: constancy, exact averages, impulse responses, extremes, alpha, both pass orders.
 
+use image::imageops::FilterType;
 use image::{GrayImage, ImageBuffer, Luma, Rgb, Rgb32FImage, RgbImage, Rgba, RgbaImage};
 
 type Rgba16Image = ImageBuffer<Rgba<u16>, Vec<u16>>;
@@ -52,21 +53,8 @@ fn a_constant_image_stays_exactly_constant_for_every_filter_size_edge_and_layout
                             ..opts(w, h, filter)
                         };
                         let out = resize(img, &o).unwrap();
-                        let want = DynamicImage::from(match img {
-                            DynamicImage::ImageRgb8(b) => {
-                                RgbImage::from_pixel(w, h, *b.get_pixel(0, 0)).into()
-                            }
-                            DynamicImage::ImageRgba8(b) => {
-                                DynamicImage::from(RgbaImage::from_pixel(w, h, *b.get_pixel(0, 0)))
-                            }
-                            DynamicImage::ImageLuma8(b) => {
-                                GrayImage::from_pixel(w, h, *b.get_pixel(0, 0)).into()
-                            }
-                            DynamicImage::ImageRgba16(b) => {
-                                Rgba16Image::from_pixel(w, h, *b.get_pixel(0, 0)).into()
-                            }
-                            _ => unreachable!(),
-                        });
+                        // The same constant at the new size (image's own nearest-neighbour copy).
+                        let want = img.resize_exact(w, h, FilterType::Nearest);
                         assert_eq!(out, want, "{filter} {edge} {colorspace:?} {w}x{h}");
                         cases += 1;
                     }
@@ -122,7 +110,7 @@ fn a_2x_box_shrink_of_a_checkerboard_is_half_the_light() {
     let out = resize(&float, &opts(4, 3, Filter::Box)).unwrap();
     assert!(out.as_rgb32f().unwrap().pixels().all(|p| p.0 == [0.5; 3]));
     // 16 bits: round(encode(0.5) · 65535) = round(48191.6) = 48192.
-    let wide: DynamicImage = DynamicImage::from(img.clone()).to_rgb16().into();
+    let wide: DynamicImage = img.to_rgb16().into();
     let out = resize(&wide, &opts(4, 3, Filter::Box)).unwrap();
     assert!(out.as_rgb16().unwrap().pixels().all(|p| p.0 == [48192; 3]));
 }

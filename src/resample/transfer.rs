@@ -172,7 +172,7 @@ fn load_pixels<S: Copy, const C: usize>(
     for (d, &s) in out.as_flattened_mut().iter_mut().zip(src) {
         *d = colour(s);
     }
-    if C % 2 == 0 {
+    if C.is_multiple_of(2) {
         for (px, stored) in out.iter_mut().zip(src.chunks_exact(C)) {
             let a = alpha(stored[C - 1]);
             for v in &mut px[..C - 1] {
@@ -195,7 +195,7 @@ fn store_pixels<S: Copy + Default + PartialEq, const C: usize>(
     colour: impl Fn(f32) -> S,
     alpha: impl Fn(f32) -> S,
 ) {
-    if C % 2 == 1 {
+    if !C.is_multiple_of(2) {
         for (o, &v) in out.iter_mut().zip(row.as_flattened()) {
             *o = colour(v);
         }
@@ -204,7 +204,7 @@ fn store_pixels<S: Copy + Default + PartialEq, const C: usize>(
     for (px, o) in row.iter().zip(out.chunks_exact_mut(C)) {
         let a = px[C - 1];
         let stored = alpha(a);
-        if stored == S::default() || !(a > 0.0) {
+        if stored == S::default() || a.is_nan() || a <= 0.0 {
             o.fill(S::default());
             continue;
         }
@@ -219,7 +219,15 @@ fn store_pixels<S: Copy + Default + PartialEq, const C: usize>(
 /// `round(v.clamp(0, 1) · max)`, halves away from zero, exactly. NaN gives 0.
 #[inline(always)]
 fn round_unit(v: f32, max: f32) -> u16 {
-    round_half_away(v.max(0.0).min(1.0) * max) as u16
+    round_half_away(unit_clamp(v) * max) as u16
+}
+
+/// `v` clamped to [0, 1], NaN to 0 (`f32::max` returns the other operand for NaN, which
+/// `clamp` would keep; the float-to-integer tricks below need a number).
+#[inline(always)]
+#[allow(clippy::manual_clamp)]
+fn unit_clamp(v: f32) -> f32 {
+    v.max(0.0).min(1.0)
 }
 
 /// 2^23: adding it to a float in [0, 2^22] leaves that float rounded to an integer, held in
@@ -333,7 +341,7 @@ impl Quantizer {
     #[inline(always)]
     pub(crate) fn level<const STEPS: usize>(&self, v: f32) -> u16 {
         debug_assert!(self.steps <= STEPS);
-        let v = v.max(0.0).min(1.0);
+        let v = unit_clamp(v);
         let last = self.coarse.len() - 1;
         let mut level = self.coarse[floor_index(v * self.buckets).min(last)] as usize;
         let top = self.upper.len() - 1;
