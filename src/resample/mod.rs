@@ -26,6 +26,7 @@ mod pipeline;
 mod plot;
 mod resize;
 mod ring;
+mod rotate;
 mod size;
 mod transfer;
 mod weights;
@@ -34,6 +35,9 @@ pub use edge::Edge;
 pub use filter::{Filter, FilterError, Sigma};
 pub use plot::plot_kernels;
 pub use resize::{ResizeError, ResizeOptions, resize};
+pub use rotate::{
+    Background, Canvas, DEFAULT_ROTATE_FILTER, RotateError, RotateOptions, rotate, rotated_size,
+};
 pub use size::{Fit, Region, SizeError, SizeSpec, Target, target};
 pub use transfer::Colorspace;
 pub use weights::{AxisWeights, RawTaps, Taps, unit_sum};
