@@ -19,8 +19,10 @@
 //! kernels are functions of the distance in source pixels; shrinking stretches the kernel by the
 //! scale factor (antialiasing), enlarging does not (interpolation).
 
+mod convolve;
 mod edge;
 mod filter;
+mod layout;
 mod pass;
 mod pipeline;
 mod plot;
@@ -31,6 +33,9 @@ mod size;
 mod transfer;
 mod weights;
 
+pub use convolve::{
+    Convolution, ConvolveError, ConvolveOptions, Kernel, KernelError, MAX_BOX_RADIUS, convolve,
+};
 pub use edge::Edge;
 pub use filter::{Filter, FilterError, Sigma};
 pub use plot::plot_kernels;

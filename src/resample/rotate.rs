@@ -34,6 +34,7 @@ mod footprint;
 mod plan;
 mod warp;
 
+use std::borrow::Cow;
 use std::fmt;
 use std::str::FromStr;
 
@@ -272,9 +273,9 @@ pub fn rotate(img: &DynamicImage, opts: &RotateOptions) -> Result<DynamicImage, 
         .unwrap_or(Background::default_for(img.color().has_alpha()));
     let [r, g, b, _] = background.rgba();
     let img = if (r != g || g != b) && !img.color().has_color() {
-        canvas::promote_to_rgb(img)
+        Cow::Owned(super::layout::promote_to_rgb(img))
     } else {
-        img.clone()
+        Cow::Borrowed(img)
     };
     Ok(match quarters {
         Some(q) => canvas::quarter_turns(&img, q, size, background),

@@ -1,9 +1,9 @@
-//! The background and the frame: the background colour as stored samples of every layout, the
-//! layout changes a background forces (alpha for a transparent one, RGB for a coloured one on a
-//! grey image), and quarter turns, which permute pixels and place them in the frame.
+//! The background and the frame: the background colour as stored samples of every layout, and
+//! quarter turns, which permute pixels and place them in the frame over the background.
 
 use image::{DynamicImage, ImageBuffer, Pixel, imageops};
 
+use super::super::layout::with_alpha;
 use super::Background;
 use crate::color::srgb;
 
@@ -52,29 +52,6 @@ pub(super) fn background_samples<S: FromByte>(background: Background, channels: 
         2 => vec![c(r), al(a)],
         3 => vec![c(r), c(g), c(b)],
         _ => vec![c(r), c(g), c(b), al(a)],
-    }
-}
-
-/// Grey images as RGB (with their alpha), for a coloured background.
-pub(super) fn promote_to_rgb(img: &DynamicImage) -> DynamicImage {
-    match img {
-        DynamicImage::ImageLuma8(_) => img.to_rgb8().into(),
-        DynamicImage::ImageLumaA8(_) => img.to_rgba8().into(),
-        DynamicImage::ImageLuma16(_) => img.to_rgb16().into(),
-        DynamicImage::ImageLumaA16(_) => img.to_rgba16().into(),
-        _ => img.clone(),
-    }
-}
-
-/// The image with an alpha channel added if it has none, same depth.
-fn with_alpha(img: &DynamicImage) -> DynamicImage {
-    match img {
-        DynamicImage::ImageLuma8(_) => img.to_luma_alpha8().into(),
-        DynamicImage::ImageRgb8(_) => img.to_rgba8().into(),
-        DynamicImage::ImageLuma16(_) => img.to_luma_alpha16().into(),
-        DynamicImage::ImageRgb16(_) => img.to_rgba16().into(),
-        DynamicImage::ImageRgb32F(_) => img.to_rgba32f().into(),
-        _ => img.clone(),
     }
 }
 
