@@ -83,10 +83,14 @@ impl<'w, const C: usize, const B: usize> Horizontal<'w, C, B> {
         filter_band(self.weights, &self.columns, &mut self.filtered);
     }
 
-    /// Filtered band row `r` into `out` (`weights.dst_len()` pixels).
-    pub(crate) fn row(&self, r: usize, out: &mut [[f32; C]]) {
-        for (px, column) in out.iter_mut().zip(&self.filtered) {
-            *px = column[r];
+    /// The first `n` filtered band rows into `out`, one after another (`weights.dst_len()`
+    /// pixels each): the filtered columns are read once, in order.
+    pub(crate) fn rows(&self, n: usize, out: &mut [[f32; C]]) {
+        let width = self.filtered.len();
+        for (o, column) in self.filtered.iter().enumerate() {
+            for (r, &px) in column[..n].iter().enumerate() {
+                out[r * width + o] = px;
+            }
         }
     }
 }

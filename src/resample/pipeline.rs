@@ -104,14 +104,18 @@ fn horizontal_only<S: Send, const C: usize, const B: usize>(
         .enumerate()
         .for_each(|(t, chunk)| {
             let mut h = Horizontal::<C, B>::new(x);
-            let mut row = vec![[0f32; C]; x.dst_len()];
+            let mut rows = vec![[0f32; C]; B * x.dst_len()];
             for (b, band) in chunk.chunks_mut(B * stride).enumerate() {
                 let y0 = t * task + b * B;
-                h.load(source, y0..y0 + band.len() / stride);
+                let n = band.len() / stride;
+                h.load(source, y0..y0 + n);
                 h.filter();
-                for (r, out_row) in band.chunks_exact_mut(stride).enumerate() {
-                    h.row(r, &mut row);
-                    store(&row, out_row);
+                h.rows(n, &mut rows);
+                for (row, out_row) in rows
+                    .chunks_exact(x.dst_len())
+                    .zip(band.chunks_exact_mut(stride))
+                {
+                    store(row, out_row);
                 }
             }
         });
@@ -136,14 +140,16 @@ fn vertical_last<S: Send, const C: usize, const B: usize>(
             let mut ring = Ring::<C>::new(y, outputs.clone(), width, 1, B);
             let mut h = x.map(Horizontal::<C, B>::new);
             let mut acc = vec![[0f32; C]; width];
+            let mut rows = vec![[0f32; C]; x.map_or(0, |_| B * width)];
             for (o, out_row) in outputs.zip(chunk.chunks_exact_mut(stride)) {
                 while let Some(band) = ring.next_band(o..o + 1, B) {
                     match h.as_mut() {
                         Some(h) => {
                             h.load(source, band.clone().map(|j| ring.source_row(j)));
                             h.filter();
-                            for (r, j) in band.clone().enumerate() {
-                                h.row(r, ring.slot_mut(j));
+                            h.rows(band.len(), &mut rows);
+                            for (row, j) in rows.chunks_exact(width).zip(band.clone()) {
+                                ring.slot_mut(j).copy_from_slice(row);
                             }
                         }
                         None => {
@@ -180,7 +186,7 @@ fn vertical_first<S: Send, const C: usize, const B: usize>(
             let mut ring = Ring::<C>::new(y, first..first + chunk.len() / stride, src_w, B, B);
             let mut h = Horizontal::<C, B>::new(x);
             let mut acc = vec![[0f32; C]; src_w];
-            let mut row = vec![[0f32; C]; x.dst_len()];
+            let mut rows = vec![[0f32; C]; B * x.dst_len()];
             for (b, band) in chunk.chunks_mut(B * stride).enumerate() {
                 let o0 = first + b * B;
                 let n = band.len() / stride;
@@ -196,9 +202,12 @@ fn vertical_first<S: Send, const C: usize, const B: usize>(
                     h.set_row(r, &acc);
                 }
                 h.filter();
-                for (r, out_row) in band.chunks_exact_mut(stride).enumerate() {
-                    h.row(r, &mut row);
-                    store(&row, out_row);
+                h.rows(n, &mut rows);
+                for (row, out_row) in rows
+                    .chunks_exact(x.dst_len())
+                    .zip(band.chunks_exact_mut(stride))
+                {
+                    store(row, out_row);
                 }
             }
         });

@@ -1,22 +1,20 @@
 //! How stored samples become the f32 values the filter works on, and back: sRGB decoding to
-//! linear light (or not, for `Colorspace::Srgb`), and exact rounding to 8 or 16 bits.
+//! linear light (or not, for `Colorspace::Srgb`), premultiplied alpha, and exact rounding to 8
+//! or 16 bits ([`super::quantize`]).
 //!
 //! Decoding is a table per depth (256 or 65536 entries) built from `palette` through
-//! [`crate::color::srgb`]. Encoding must be as exact as the reference `round(encode(v) · max)`,
-//! or an unchanged pixel would not survive the round trip: a [`Quantizer`] holds, for each level,
-//! the smallest f32 that rounds to it (found by bisection on the f32 bit patterns against the
-//! reference), and finds a value's level from a coarse table indexed by `v · 2^k` plus a short
-//! walk up those thresholds (at most one step at 8 bits). Its result equals the reference for
-//! every f32 (tests sweep it), so every 8- and 16-bit level survives decode → encode unchanged.
+//! [`crate::color::srgb`]; encoding is the exact quantiser built from the same curve, so every 8-
+//! and 16-bit level survives decode → encode unchanged (tested for all of them), which is what
+//! makes an unchanged axis and a constant image come out exactly.
 //!
 //! Float images hold linear light already: they are filtered as they are (or sRGB-encoded first
 //! for `Colorspace::Srgb`), stored unclamped except alpha.
 
-use std::marker::PhantomData;
 use std::sync::OnceLock;
 
 use multiversion::multiversion;
 
+use super::quantize::{Quantizer, Quantizer8, Quantizer16, round_unit};
 use crate::color::srgb;
 
 /// Which values the filter averages.
@@ -26,8 +24,8 @@ pub enum Colorspace {
     /// black/white checkerboard shrinks to the grey of half the light (sRGB 188).
     #[default]
     Linear,
-    /// The stored (sRGB-encoded) values, as most resizers do: faster to explain, darkens fine
-    /// bright detail (the checkerboard becomes 128).
+    /// The stored (sRGB-encoded) values, as most resizers do: darkens fine bright detail (the
+    /// checkerboard becomes 128).
     Srgb,
 }
 
@@ -42,12 +40,100 @@ pub(crate) trait Codec<S>: Sync {
     fn store_row<const C: usize>(&self, row: &[[f32; C]], out: &mut [S]);
 }
 
+/// The sRGB tables of one depth: every level decoded, and the exact quantiser.
+#[derive(Debug)]
+pub(crate) struct SrgbTables<const LEVELS: usize, const BUCKETS: usize, const STEPS: usize> {
+    decode: Box<[f32; LEVELS]>,
+    quantizer: Quantizer<LEVELS, BUCKETS, STEPS>,
+}
+
+impl<const LEVELS: usize, const BUCKETS: usize, const STEPS: usize>
+    SrgbTables<LEVELS, BUCKETS, STEPS>
+{
+    fn new() -> Self {
+        let max = (LEVELS - 1) as f32;
+        let decode: Vec<f32> = (0..LEVELS).map(|k| srgb::decode(k as f32 / max)).collect();
+        SrgbTables {
+            decode: decode
+                .into_boxed_slice()
+                .try_into()
+                .expect("LEVELS entries"),
+            quantizer: Quantizer::new(),
+        }
+    }
+}
+
+/// Integer sample types and their sRGB tables.
+pub(crate) trait IntSample: Copy + Default + PartialEq + Sync + 'static {
+    /// This depth's sRGB tables.
+    type Tables: Sync + 'static;
+    /// The tables, built on first use (the 16-bit ones take a moment).
+    fn tables() -> &'static Self::Tables;
+    /// A sample through the decoding table.
+    fn decode(tables: &Self::Tables, s: Self) -> f32;
+    /// A linear value through the quantiser.
+    fn quantize(tables: &Self::Tables, v: f32) -> Self;
+    /// A sample as a plain value in [0, 1].
+    fn unit(self) -> f32;
+    /// A plain value in [0, 1] rounded to a sample.
+    fn from_unit(v: f32) -> Self;
+}
+
+impl IntSample for u8 {
+    type Tables = SrgbTables<256, 4096, 1>;
+    fn tables() -> &'static Self::Tables {
+        static TABLES: OnceLock<SrgbTables<256, 4096, 1>> = OnceLock::new();
+        TABLES.get_or_init(SrgbTables::new)
+    }
+    #[inline(always)]
+    fn decode(tables: &Self::Tables, s: u8) -> f32 {
+        tables.decode[usize::from(s)]
+    }
+    #[inline(always)]
+    fn quantize(tables: &Self::Tables, v: f32) -> u8 {
+        let q: &Quantizer8 = &tables.quantizer;
+        q.level(v) as u8
+    }
+    #[inline(always)]
+    fn unit(self) -> f32 {
+        f32::from(self) * (1.0 / 255.0)
+    }
+    #[inline(always)]
+    fn from_unit(v: f32) -> u8 {
+        round_unit(v, 255.0) as u8
+    }
+}
+
+impl IntSample for u16 {
+    type Tables = SrgbTables<65536, 262_144, 4>;
+    fn tables() -> &'static Self::Tables {
+        static TABLES: OnceLock<SrgbTables<65536, 262_144, 4>> = OnceLock::new();
+        TABLES.get_or_init(SrgbTables::new)
+    }
+    #[inline(always)]
+    fn decode(tables: &Self::Tables, s: u16) -> f32 {
+        tables.decode[usize::from(s)]
+    }
+    #[inline(always)]
+    fn quantize(tables: &Self::Tables, v: f32) -> u16 {
+        let q: &Quantizer16 = &tables.quantizer;
+        q.level(v)
+    }
+    #[inline(always)]
+    fn unit(self) -> f32 {
+        f32::from(self) * (1.0 / 65535.0)
+    }
+    #[inline(always)]
+    fn from_unit(v: f32) -> u16 {
+        round_unit(v, 65535.0)
+    }
+}
+
 /// 8- or 16-bit samples `S`: colour through the sRGB tables of their depth (linear light) or
 /// plain scaling (`Colorspace::Srgb`); alpha always plain scaling.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct IntCodec<S> {
-    srgb: Option<&'static SrgbLevels>,
-    depth: PhantomData<S>,
+pub(crate) struct IntCodec<S: IntSample> {
+    srgb: Option<&'static S::Tables>,
 }
 
 impl<S: IntSample> IntCodec<S> {
@@ -55,80 +141,25 @@ impl<S: IntSample> IntCodec<S> {
     pub(crate) fn new(colorspace: Colorspace) -> IntCodec<S> {
         IntCodec {
             srgb: match colorspace {
-                Colorspace::Linear => {
-                    let levels = srgb_levels(S::MAX);
-                    assert!(levels.quantizer.steps <= S::STEPS, "quantiser steps");
-                    Some(levels)
-                }
+                Colorspace::Linear => Some(S::tables()),
                 Colorspace::Srgb => None,
             },
-            depth: PhantomData,
         }
-    }
-}
-
-/// Integer sample types: their largest value, an index into the tables, back from a level.
-pub(crate) trait IntSample: Copy + Default + PartialEq + Sync {
-    const MAX: u32;
-    /// The quantiser's steps at this depth (checked when the tables are built).
-    const STEPS: usize;
-    /// `q.level` with this depth's steps.
-    fn quantize(q: &Quantizer, v: f32) -> Self;
-    fn index(self) -> usize;
-    fn from_level(level: u16) -> Self;
-}
-
-impl IntSample for u8 {
-    const MAX: u32 = 255;
-    const STEPS: usize = 1;
-    #[inline(always)]
-    fn quantize(q: &Quantizer, v: f32) -> u8 {
-        q.level::<1>(v) as u8
-    }
-    fn index(self) -> usize {
-        usize::from(self)
-    }
-    fn from_level(level: u16) -> u8 {
-        level as u8
-    }
-}
-
-impl IntSample for u16 {
-    const MAX: u32 = 65535;
-    const STEPS: usize = 4;
-    #[inline(always)]
-    fn quantize(q: &Quantizer, v: f32) -> u16 {
-        q.level::<4>(v)
-    }
-    fn index(self) -> usize {
-        usize::from(self)
-    }
-    fn from_level(level: u16) -> u16 {
-        level
     }
 }
 
 impl<S: IntSample> Codec<S> for IntCodec<S> {
     fn load_row<const C: usize>(&self, src: &[S], out: &mut [[f32; C]]) {
-        let unit = |s: S| s.index() as f32 * (1.0 / S::MAX as f32);
         match self.srgb {
-            Some(levels) => {
-                // A table of exactly MAX + 1 entries: the index needs no bounds check.
-                let table = &levels.decode[..=S::MAX as usize];
-                load_pixels(src, out, |s| table[s.index()], unit);
-            }
-            None => load_pixels(src, out, unit, unit),
+            Some(tables) => load_pixels(src, out, |s| S::decode(tables, s), S::unit),
+            None => load_pixels(src, out, S::unit, S::unit),
         }
     }
 
     fn store_row<const C: usize>(&self, row: &[[f32; C]], out: &mut [S]) {
-        let unit = |v: f32| S::from_level(round_unit(v, S::MAX as f32));
         match self.srgb {
-            Some(levels) => {
-                let q = &levels.quantizer;
-                store_pixels(row, out, |v| S::quantize(q, v), unit);
-            }
-            None => store_pixels(row, out, unit, unit),
+            Some(tables) => store_pixels(row, out, |v| S::quantize(tables, v), S::from_unit),
+            None => store_pixels(row, out, S::from_unit, S::from_unit),
         }
     }
 }
@@ -216,235 +247,21 @@ fn store_pixels<S: Copy + Default + PartialEq, const C: usize>(
     }
 }
 
-/// `round(v.clamp(0, 1) · max)`, halves away from zero, exactly. NaN gives 0.
-#[inline(always)]
-fn round_unit(v: f32, max: f32) -> u16 {
-    round_half_away(unit_clamp(v) * max) as u16
-}
-
-/// `v` clamped to [0, 1], NaN to 0 (`f32::max` returns the other operand for NaN, which
-/// `clamp` would keep; the float-to-integer tricks below need a number).
-#[inline(always)]
-#[allow(clippy::manual_clamp)]
-fn unit_clamp(v: f32) -> f32 {
-    v.max(0.0).min(1.0)
-}
-
-/// 2^23: adding it to a float in [0, 2^22] leaves that float rounded to an integer, held in
-/// the low mantissa bits.
-const MAGIC: f32 = 8_388_608.0;
-
-/// `x.round()` (halves away from zero) as an integer, exactly, for `x` in [0, 2^22]. Written
-/// without a float-to-integer cast (Rust's saturating `as` does not vectorise, and the baseline
-/// instruction set has no rounding instruction): `(x + 2^23) − 2^23` rounds to nearest with ties
-/// to even, a tie that went down (`x − r = 0.5` exactly, the subtraction is exact) goes up, and
-/// the integer is read from the bits of `r + 2^23`.
-#[inline(always)]
-fn round_half_away(x: f32) -> u32 {
-    let r = (x + MAGIC) - MAGIC;
-    let r = if x - r == 0.5 { r + 1.0 } else { r };
-    (r + MAGIC).to_bits() - MAGIC.to_bits()
-}
-
-/// `x.floor()` as an integer, exactly, for `x` in [0, 2^22], the same way.
-#[inline(always)]
-fn floor_index(x: f32) -> usize {
-    let r = (x + MAGIC) - MAGIC;
-    let r = if r > x { r - 1.0 } else { r };
-    ((r + MAGIC).to_bits() - MAGIC.to_bits()) as usize
-}
-
-/// The sRGB tables of one depth: decoding every level, and the exact quantiser.
-#[derive(Debug)]
-struct SrgbLevels {
-    decode: Vec<f32>,
-    quantizer: Quantizer,
-}
-
-/// The shared sRGB tables for `max` (255 or 65535), built on first use.
-fn srgb_levels(max: u32) -> &'static SrgbLevels {
-    static TABLES: [OnceLock<SrgbLevels>; 2] = [const { OnceLock::new() }; 2];
-    TABLES[usize::from(max > 255)].get_or_init(|| {
-        // 2^12 buckets at 8 bits keep at most one threshold per bucket (the steepest part of
-        // the sRGB curve spaces 8-bit levels 3.0e-4 apart in linear light; a bucket is 2.4e-4);
-        // 2^18 at 16 bits, at most four.
-        let buckets = if max > 255 { 1 << 18 } else { 1 << 12 };
-        SrgbLevels {
-            decode: (0..=max)
-                .map(|k| srgb::decode(k as f32 / max as f32))
-                .collect(),
-            quantizer: Quantizer::new(max, buckets),
-        }
-    })
-}
-
-/// Exact rounding of linear values to `0..=max` sRGB levels: `round(encode(v.clamp(0, 1)) · max)`.
-#[derive(Debug)]
-pub(crate) struct Quantizer {
-    /// `upper[l]` is the smallest value whose level exceeds `l`; `upper[max]` is infinite.
-    upper: Vec<f32>,
-    /// The level of `i / buckets` (32-bit, for vector gathers).
-    coarse: Vec<u32>,
-    buckets: f32,
-    /// The most thresholds in one bucket: the steps `level` takes from the coarse level.
-    steps: usize,
-}
-
-impl Quantizer {
-    fn new(max: u32, buckets: usize) -> Quantizer {
-        let reference = |v: f32| (srgb::encode(v) * max as f32).round() as u32;
-        let one = 1.0f32.to_bits();
-        let mut upper: Vec<f32> = (1..=max)
-            .map(|level| {
-                // Bisect the bit patterns of [0, 1] (ordered like the values) for the first
-                // value the reference rounds to `level` or more.
-                let (mut lo, mut hi) = (0u32, one);
-                while lo < hi {
-                    let mid = lo + (hi - lo) / 2;
-                    if reference(f32::from_bits(mid)) >= level {
-                        hi = mid;
-                    } else {
-                        lo = mid + 1;
-                    }
-                }
-                f32::from_bits(lo)
-            })
-            .collect();
-        upper.push(f32::INFINITY);
-        let mut coarse = Vec::with_capacity(buckets);
-        let mut level = 0usize;
-        for i in 0..buckets {
-            let v = i as f32 / buckets as f32;
-            while v >= upper[level] {
-                level += 1;
-            }
-            coarse.push(level as u32);
-        }
-        let steps = (0..buckets)
-            .map(|i| {
-                let end = coarse.get(i + 1).copied().unwrap_or(max);
-                (end - coarse[i]) as usize
-            })
-            .max()
-            .unwrap_or(0);
-        Quantizer {
-            upper,
-            coarse,
-            buckets: buckets as f32,
-            steps,
-        }
-    }
-
-    /// The level of `v` (clamped to [0, 1]; NaN gives 0): the coarse level of its bucket, then
-    /// `STEPS` branch-free steps up the thresholds (a constant count, so a row's loop
-    /// vectorises, with gathers); `STEPS` must be at least [`Quantizer::steps`].
-    #[inline(always)]
-    pub(crate) fn level<const STEPS: usize>(&self, v: f32) -> u16 {
-        debug_assert!(self.steps <= STEPS);
-        let v = unit_clamp(v);
-        let last = self.coarse.len() - 1;
-        let mut level = self.coarse[floor_index(v * self.buckets).min(last)] as usize;
-        let top = self.upper.len() - 1;
-        for _ in 0..STEPS {
-            level += usize::from(v >= self.upper[level.min(top)]);
-        }
-        level.min(top) as u16
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    fn reference(max: u32, v: f32) -> u16 {
-        (srgb::encode(v.clamp(0.0, 1.0)) * max as f32).round() as u16
-    }
-
-    /// The f32 values within `ulps` of `t`, and `t`.
-    fn around(t: f32, ulps: u32) -> impl Iterator<Item = f32> {
-        (0..=2 * ulps).map(move |d| f32::from_bits((t.to_bits() + d).saturating_sub(ulps)))
-    }
-
     #[test]
     fn every_level_survives_decode_then_encode() {
-        for max in [255u32, 65535] {
-            let levels = srgb_levels(max);
-            for (k, &v) in levels.decode.iter().enumerate() {
-                let q = &levels.quantizer;
-                let level = if max == 255 {
-                    u16::from(u8::quantize(q, v))
-                } else {
-                    u16::quantize(q, v)
-                };
-                assert_eq!(usize::from(level), k, "sRGB {max}");
-                let plain = k as f32 * (1.0 / max as f32);
-                assert_eq!(usize::from(round_unit(plain, max as f32)), k, "plain {max}");
-            }
+        let t8 = u8::tables();
+        for k in 0..=255u8 {
+            assert_eq!(u8::quantize(t8, u8::decode(t8, k)), k);
+            assert_eq!(u8::decode(t8, k), srgb::decode_table_u8()[usize::from(k)]);
         }
-    }
-
-    #[test]
-    fn quantiser_equals_the_reference_around_every_threshold_and_on_a_sweep() {
-        for (max, ulps, sweep) in [(255u32, 64u32, 1u32 << 22), (65535, 3, 1 << 20)] {
-            let quantizer = &srgb_levels(max).quantizer;
-            let q = |v: f32| {
-                if max == 255 {
-                    u16::from(u8::quantize(quantizer, v))
-                } else {
-                    u16::quantize(quantizer, v)
-                }
-            };
-            for &t in &quantizer.upper[..max as usize] {
-                for v in around(t, ulps) {
-                    assert_eq!(q(v), reference(max, v), "{max} {v}");
-                }
-            }
-            for i in 0..=sweep {
-                let v = i as f32 / sweep as f32;
-                assert_eq!(q(v), reference(max, v), "{max} {v}");
-            }
-            for v in [-1.0, -0.0, 1.5, f32::INFINITY, f32::NEG_INFINITY] {
-                assert_eq!(q(v), reference(max, v), "{v}");
-            }
-            assert_eq!(q(f32::NAN), 0);
+        let t16 = u16::tables();
+        for k in 0..=65535u16 {
+            assert_eq!(u16::quantize(t16, u16::decode(t16, k)), k);
         }
-    }
-
-    #[test]
-    fn plain_rounding_equals_round_half_away_everywhere_it_could_differ() {
-        for x in [
-            0.0f32,
-            0.5,
-            1.5,
-            2.5,
-            0.499_999_97,
-            4_194_303.5,
-            4_194_304.0,
-        ] {
-            assert_eq!(round_half_away(x), x.round() as u32, "{x}");
-            assert_eq!(floor_index(x), x.floor() as usize, "{x}");
-        }
-        for max in [255u32, 65535] {
-            let m = max as f32;
-            let check = |v: f32| {
-                let want = (v.clamp(0.0, 1.0) * m).round() as u16;
-                assert_eq!(round_unit(v, m), want, "{max} {v}");
-            };
-            for k in 0..max {
-                // Around each half level, where the rounding flips.
-                around((k as f32 + 0.5) / m, 8).for_each(check);
-            }
-            [-1.0, 1.5, f32::INFINITY, f32::NEG_INFINITY]
-                .into_iter()
-                .for_each(check);
-            assert_eq!(round_unit(f32::NAN, m), 0);
-        }
-    }
-
-    #[test]
-    fn lookups_take_one_step_at_8_bits_and_four_at_16() {
-        assert_eq!(srgb_levels(255).quantizer.steps, 1);
-        assert_eq!(srgb_levels(65535).quantizer.steps, 4);
     }
 
     #[test]

@@ -250,18 +250,25 @@ pub fn unit_sum(raw: &[f64]) -> Option<Vec<f32>> {
         let units = f64::from(1u32 << e);
         let exact: Vec<f64> = raw.iter().map(|w| w / total * units).collect();
         let mut q: Vec<i64> = exact.iter().map(|x| x.floor() as i64).collect();
-        // Σ floor lies in (2^e − n, 2^e]: hand the residue to the largest remainders.
+        // Σ floor lies in (2^e − n, 2^e]: the residue goes to the largest remainders, one unit
+        // each, which can raise Σ|q| by at most the residue: try a coarser grid if it could fail.
         let residue = (1i64 << e) - q.iter().sum::<i64>();
-        let mut order: Vec<usize> = (0..q.len()).collect();
-        order.sort_by(|&a, &b| {
-            let (ra, rb) = (exact[a] - q[a] as f64, exact[b] - q[b] as f64);
-            rb.total_cmp(&ra).then(a.cmp(&b))
-        });
-        for &k in order.iter().cycle().take(residue.unsigned_abs() as usize) {
-            q[k] += residue.signum();
+        if q.iter().map(|v| v.abs()).sum::<i64>() + residue > 1 << 24 {
+            return None;
         }
-        let magnitude: i64 = q.iter().map(|v| v.abs()).sum();
-        (magnitude <= 1 << 24).then(|| q.iter().map(|&v| v as f32 / units as f32).collect())
+        let remainder = |k: usize| exact[k] - q[k] as f64;
+        let mut order: Vec<usize> = (0..q.len()).collect();
+        let top = (residue.max(0) as usize).min(order.len());
+        if top > 0 && top < order.len() {
+            // The `top` largest remainders, ties to the lower index: deterministic.
+            order.select_nth_unstable_by(top - 1, |&a, &b| {
+                remainder(b).total_cmp(&remainder(a)).then(a.cmp(&b))
+            });
+        }
+        for &k in &order[..top] {
+            q[k] += 1;
+        }
+        Some(q.iter().map(|&v| v as f32 / units as f32).collect())
     })
 }
 
