@@ -5,6 +5,7 @@ mod compare;
 mod io;
 mod pattern;
 mod resize;
+mod rotate;
 mod util;
 mod yuv;
 

@@ -4,9 +4,11 @@
 mod bench;
 mod common;
 mod compare;
+mod convolve;
 mod filters;
 mod pattern;
 mod resize;
+mod rotate;
 mod yuv;
 
 use std::process::ExitCode;
@@ -37,6 +39,10 @@ enum Command {
     Resize(resize::Args),
     /// List the resampling filters with their support; --plot draws them.
     Filters(filters::Args),
+    /// Rotate by any angle about the centre, filtered; multiples of 90 degrees exactly.
+    Rotate(rotate::Args),
+    /// Filter with a kernel, a Gaussian, a box or an unsharp mask.
+    Convolve(convolve::Args),
 }
 
 /// Parse the command line and run the chosen subcommand.
@@ -58,5 +64,7 @@ pub fn run() -> anyhow::Result<ExitCode> {
         Command::Bench(args) => bench::run(args),
         Command::Resize(args) => resize::run(args),
         Command::Filters(args) => filters::run(args),
+        Command::Rotate(args) => rotate::run(args),
+        Command::Convolve(args) => convolve::run(args),
     }
 }

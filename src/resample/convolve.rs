@@ -256,13 +256,15 @@ where
         }
         Operation::Unsharp { sigma, amount } => {
             let passes = gaussian_passes(*sigma, opts.edge, (width, height));
-            let mut blurred = vec![[0f32; C]; width * height];
-            let copy = |row: &[[f32; C]], out: &mut [[f32; C]]| out.copy_from_slice(row);
-            pipeline::run::<[f32; C], C, B>(&passes, &plane, &mut blurred, width, &copy);
+            // The passes write samples, `C` floats per pixel.
+            let mut blurred = vec![0f32; stride * height];
+            let copy = |row: &[[f32; C]], out: &mut [f32]| out.copy_from_slice(row.as_flattened());
+            pipeline::run::<f32, C, B>(&passes, &plane, &mut blurred, stride, &copy);
             out.par_chunks_mut(stride)
-                .zip(blurred.par_chunks_mut(width))
+                .zip(blurred.par_chunks_mut(stride))
                 .enumerate()
                 .for_each(|(y, (out, blurred))| {
+                    let (blurred, _) = blurred.as_chunks_mut::<C>();
                     for (b, o) in blurred.iter_mut().zip(plane.row(y)) {
                         for c in 0..C {
                             b[c] = o[c] + amount * (o[c] - b[c]);
