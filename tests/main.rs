@@ -2,6 +2,7 @@
 //! ../shared (those checks are the `shared_corpus` target).
 
 mod compare;
+mod convolve;
 mod io;
 mod pattern;
 mod resize;
