@@ -64,18 +64,14 @@ impl<'w, const C: usize, const B: usize> Horizontal<'w, C, B> {
             let block = &mut self.block[..xs.len()];
             for (r, y) in ys.clone().enumerate() {
                 source.load(y, xs.clone(), block);
-                for (column, &px) in self.columns[xs.clone()].iter_mut().zip(block.iter()) {
-                    column[r] = px;
-                }
+                spread(block, &mut self.columns[xs.clone()], r);
             }
         }
     }
 
     /// Sets band row `r` to `row` (`weights.src_len()` pixels).
     pub(crate) fn set_row(&mut self, r: usize, row: &[[f32; C]]) {
-        for (column, &px) in self.columns.iter_mut().zip(row) {
-            column[r] = px;
-        }
+        spread(row, &mut self.columns, r);
     }
 
     /// Filters the loaded band.
@@ -108,6 +104,21 @@ pub(crate) fn vertical_row<'r, const C: usize>(
         .map(|(i, &w)| (w, row(i).as_flattened()))
         .collect();
     weighted_sum(acc.as_flattened_mut(), &rows);
+}
+
+/// Pixel `x` of `row` into slot `r` of column `x`.
+#[multiversion(targets(
+    "x86_64+avx512f+avx512bw+avx512vl+avx512dq+avx2+fma+bmi1+bmi2",
+    "x86_64+avx2+fma+bmi1+bmi2",
+))]
+fn spread<const C: usize, const B: usize>(
+    row: &[[f32; C]],
+    columns: &mut [[[f32; C]; B]],
+    r: usize,
+) {
+    for (column, &px) in columns.iter_mut().zip(row) {
+        column[r] = px;
+    }
 }
 
 /// One band through the horizontal table: `filtered[o] = Σ_k w_k · columns[first_o + k]`.

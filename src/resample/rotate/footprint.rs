@@ -17,8 +17,8 @@
 //! widest row an image can have here.
 //!
 //! **Row by row inside the footprint.** Each of the N rows under a footprint is combined with the
-//! horizontal weights (stored expanded to a weight per lane), then the row sums with the
-//! vertical ones: `N·N + N` multiply-adds of whole pixels, one vector operation each for 4-lane
+//! horizontal weights, then the row sums with the vertical ones (one table serves both axes, 24
+//! KiB for Lanczos 3, so it stays in the first-level cache next to the patch): `N·N + N` multiply-adds of whole pixels, one vector operation each for 4-lane
 //! pixels once the loops over the constant `N` and lane count are unrolled. (The callers keep
 //! every lane of the result together: using three lanes one way and the fourth another makes the
 //! compiler split the pixels into pairs and doubles the work.) Taps outside the image read
@@ -44,29 +44,26 @@ pub(crate) fn taps_per_axis(filter: Filter) -> usize {
     2 * (filter.support().ceil() as usize).max(1)
 }
 
-/// The normalised weights of one `N`-tap filter at every phase, for patches of `C` channels.
+/// The normalised weights of one `N`-tap filter at every phase: the same table serves both axes.
 #[derive(Debug, Clone)]
-pub(crate) struct PhaseTable<const C: usize, const N: usize> {
-    /// Phase `p`'s horizontal weights, each repeated for the `C` channels.
-    x: Box<[[[f32; C]; N]; PHASES]>,
-    /// Phase `p`'s vertical weights.
-    y: Box<[[f32; N]; PHASES]>,
+pub(crate) struct PhaseTable<const N: usize> {
+    weights: Box<[[f32; N]; PHASES]>,
 }
 
-impl<const C: usize, const N: usize> PhaseTable<C, N> {
+impl<const N: usize> PhaseTable<N> {
     /// The table of `filter` at scale 1 (rotation neither shrinks nor enlarges).
     ///
     /// # Panics
     ///
     /// If `N` is not [`taps_per_axis`] of the filter.
-    pub(crate) fn new(filter: Filter) -> PhaseTable<C, N> {
+    pub(crate) fn new(filter: Filter) -> PhaseTable<N> {
         assert_eq!(
             taps_per_axis(filter),
             N,
             "the table's width is the filter's"
         );
         let first = 1 - (N / 2) as i64;
-        let mut y = Vec::with_capacity(PHASES);
+        let mut table = Vec::with_capacity(PHASES);
         for p in 0..PHASES {
             // Index space: pixel i's centre is at i, the point is at phase f past pixel 0.
             let f = p as f64 / PHASES as f64;
@@ -78,25 +75,17 @@ impl<const C: usize, const N: usize> PhaseTable<C, N> {
                 }
             }
             let weights = unit_sum(&raw).expect("every window has a positive sum");
-            y.push(<[f32; N]>::try_from(weights).expect("N weights"));
+            table.push(<[f32; N]>::try_from(weights).expect("N weights"));
         }
-        let x: Vec<[[f32; C]; N]> = y.iter().map(|w| w.map(|w| [w; C])).collect();
         PhaseTable {
-            x: x.into_boxed_slice().try_into().expect("PHASES rows"),
-            y: y.into_boxed_slice().try_into().expect("PHASES rows"),
+            weights: table.into_boxed_slice().try_into().expect("PHASES rows"),
         }
     }
 
-    /// The horizontal weights of phase `p` (any `p`; taken modulo [`PHASES`]).
+    /// The weights of phase `p` (any `p`; taken modulo [`PHASES`]).
     #[inline(always)]
-    pub(crate) fn x(&self, p: usize) -> &[[f32; C]; N] {
-        &self.x[p % PHASES]
-    }
-
-    /// The vertical weights of phase `p` (any `p`; taken modulo [`PHASES`]).
-    #[inline(always)]
-    pub(crate) fn y(&self, p: usize) -> &[f32; N] {
-        &self.y[p % PHASES]
+    pub(crate) fn at(&self, p: usize) -> &[f32; N] {
+        &self.weights[p % PHASES]
     }
 }
 
@@ -149,7 +138,7 @@ pub(crate) fn inside<const C: usize, const N: usize, const FUSED: bool>(
     patch: &[[f32; C]],
     width: usize,
     (x0, y0): (usize, usize),
-    wx: &[[f32; C]; N],
+    wx: &[f32; N],
     wy: &[f32; N],
 ) -> [f32; C] {
     let mut out = [0f32; C];
@@ -157,9 +146,9 @@ pub(crate) fn inside<const C: usize, const N: usize, const FUSED: bool>(
         let start = (y0 + j) * width + x0;
         let row: &[[f32; C]; N] = patch[start..start + N].try_into().expect("N pixels");
         let mut sum = [0f32; C];
-        for (px, w) in row.iter().zip(wx) {
+        for (px, &w) in row.iter().zip(wx) {
             for c in 0..C {
-                sum[c] = mul_add::<FUSED>(w[c], px[c], sum[c]);
+                sum[c] = mul_add::<FUSED>(w, px[c], sum[c]);
             }
         }
         for c in 0..C {
@@ -177,7 +166,7 @@ pub(crate) fn clipped<const C: usize, const N: usize, const FUSED: bool>(
     patch: &[[f32; C]],
     (width, height): (usize, usize),
     (x0, y0): (i64, i64),
-    wx: &[[f32; C]; N],
+    wx: &[f32; N],
     wy: &[f32; N],
 ) -> [f32; C] {
     let inside = |i: i64, len: usize| usize::try_from(i).ok().filter(|&i| i < len);
@@ -189,10 +178,10 @@ pub(crate) fn clipped<const C: usize, const N: usize, const FUSED: bool>(
         };
         let row = &patch[y * width..(y + 1) * width];
         let mut sum = [0f32; C];
-        for (x, w) in xs.iter().zip(wx) {
+        for (x, &w) in xs.iter().zip(wx) {
             if let Some(x) = *x {
                 for c in 0..C {
-                    sum[c] = mul_add::<FUSED>(w[c], row[x][c], sum[c]);
+                    sum[c] = mul_add::<FUSED>(w, row[x][c], sum[c]);
                 }
             }
         }
@@ -217,31 +206,27 @@ mod tests {
         // Building a table asserts that no non-zero tap falls outside the window.
         for filter in Filter::ALL {
             match taps_per_axis(filter) {
-                2 => drop(PhaseTable::<3, 2>::new(filter)),
-                4 => drop(PhaseTable::<3, 4>::new(filter)),
-                6 => drop(PhaseTable::<3, 6>::new(filter)),
+                2 => drop(PhaseTable::<2>::new(filter)),
+                4 => drop(PhaseTable::<4>::new(filter)),
+                6 => drop(PhaseTable::<6>::new(filter)),
                 n => assert_eq!(n, MAX_TAPS, "{filter}"),
             }
         }
-        drop(PhaseTable::<3, 8>::new(Filter::Lanczos4));
+        drop(PhaseTable::<8>::new(Filter::Lanczos4));
     }
 
     #[test]
     fn phase_weights_sum_to_one_exactly_and_interpolate_at_phase_zero() {
-        let t = PhaseTable::<1, 6>::new(Filter::Lanczos3);
+        let t = PhaseTable::<6>::new(Filter::Lanczos3);
         for p in [0, 1, 333, 512, PHASES - 1] {
-            assert_eq!(t.y(p).iter().sum::<f32>(), 1.0, "phase {p}");
-            assert_eq!(
-                t.x(p).iter().rev().map(|w| w[0]).sum::<f32>(),
-                1.0,
-                "phase {p}"
-            );
+            assert_eq!(t.at(p).iter().sum::<f32>(), 1.0, "phase {p}");
+            assert_eq!(t.at(p).iter().rev().sum::<f32>(), 1.0, "phase {p}");
         }
         // Phase 0 is the pixel itself: tap 2 of 6, the one at offset 0.
-        assert_eq!(t.y(0), &[0.0, 0.0, 1.0, 0.0, 0.0, 0.0]);
+        assert_eq!(t.at(0), &[0.0, 0.0, 1.0, 0.0, 0.0, 0.0]);
         // Halfway, the triangle is the average of the two pixels.
-        let tri = PhaseTable::<1, 2>::new(Filter::Triangle);
-        assert_eq!(tri.y(PHASES / 2), &[0.5, 0.5]);
+        let tri = PhaseTable::<2>::new(Filter::Triangle);
+        assert_eq!(tri.at(PHASES / 2), &[0.5, 0.5]);
     }
 
     #[test]
@@ -268,8 +253,8 @@ mod tests {
         let patch: Vec<[f32; 2]> = (0..36)
             .map(|i| [(i % 6) as f32 + 10.0 * (i / 6) as f32, 1.0])
             .collect();
-        let t = PhaseTable::<2, 2>::new(Filter::Triangle);
-        let (wx, wy) = (t.x(256), t.y(512));
+        let t = PhaseTable::<2>::new(Filter::Triangle);
+        let (wx, wy) = (t.at(256), t.at(512));
         assert_eq!(
             inside::<2, 2, false>(&patch, 6, (2, 3), wx, wy),
             [37.25, 1.0]

@@ -106,7 +106,7 @@ struct Job<'a> {
 struct Rows<'a, const P: usize, const N: usize> {
     plan: &'a Plan,
     src: (usize, usize),
-    table: PhaseTable<P, N>,
+    table: PhaseTable<N>,
     /// The background in working values, premultiplied, with its alpha in the last lane.
     background: [f32; P],
 }
@@ -294,7 +294,7 @@ fn sample<const C: usize, const P: usize, const N: usize>(
         let (by, py) = ty.locate();
         (tx, ty) = (tx.advance(sx), ty.advance(sy));
         let (x0, y0) = (bx + back, by + back);
-        let (wx, wy) = (rows.table.x(px), rows.table.y(py));
+        let (wx, wy) = (rows.table.at(px), rows.table.at(py));
         let s = if (0..=last_x).contains(&x0) && (0..=last_y).contains(&y0) {
             let at = ((x0 - left) as usize, (y0 - top) as usize);
             inside::<P, N, FUSED>(pixels, patch.size.0, at, wx, wy)
