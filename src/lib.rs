@@ -17,4 +17,5 @@ pub mod color;
 pub mod io;
 pub mod metrics;
 pub mod pattern;
+pub mod plot;
 pub mod resample;

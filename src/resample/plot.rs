@@ -3,12 +3,13 @@
 //!
 //! Each panel spans `x` over ±(the widest support, rounded up to a whole pixel) with a grid line
 //! at every integer (where an interpolating kernel crosses zero) and at `y = 0` and `y = 1`.
-//! The curve is sampled eight times per pixel column (jumps joined by vertical strokes) and
-//! splatted with coverage (a 2-pixel pen), so it is antialiased without a rasteriser. Labels use a built-in 3×5 pixel font, upper case.
+//! The curve is sampled eight times per pixel column and drawn as one antialiased polyline (a
+//! box's jumps become vertical strokes), labels in the crate's built-in font ([`crate::plot`]).
 
-use image::{Rgb, RgbImage};
+use image::RgbImage;
 
 use super::filter::Filter;
+use crate::plot::Canvas;
 
 /// Panel size in pixels, and panels per row.
 const PANEL: (u32, u32) = (240, 160);
@@ -28,7 +29,7 @@ const TEXT: [u8; 3] = [20, 20, 20];
 pub fn plot_kernels(filters: &[Filter]) -> RgbImage {
     let n = filters.len().max(1) as u32;
     let rows = n.div_ceil(COLUMNS);
-    let mut img = RgbImage::from_pixel(PANEL.0 * n.min(COLUMNS), PANEL.1 * rows, Rgb(PAPER));
+    let mut canvas = Canvas::new(PANEL.0 * n.min(COLUMNS), PANEL.1 * rows, PAPER);
     let reach = filters
         .iter()
         .map(|f| f.support().ceil())
@@ -53,17 +54,12 @@ pub fn plot_kernels(filters: &[Filter]) -> RgbImage {
             lo,
             hi,
         };
-        axes.draw_grid(&mut img);
-        axes.draw_curve(&mut img, filter);
-        let label = filter.to_string().to_uppercase();
-        draw_text(
-            &mut img,
-            &label,
-            (origin.0 + SIDE) as u32,
-            (origin.1 + 8.0) as u32,
-        );
+        axes.draw_grid(&mut canvas);
+        axes.draw_curve(&mut canvas, filter);
+        let at = ((origin.0 + SIDE) as u32, (origin.1 + 8.0) as u32);
+        canvas.text(at, &filter.to_string(), 2, TEXT);
     }
-    img
+    canvas.into_image()
 }
 
 /// The mapping from kernel coordinates to the pixels of one panel.
@@ -85,134 +81,36 @@ impl Axes {
         self.origin.1 + TOP + (self.hi - y) / (self.hi - self.lo) * height
     }
 
-    fn draw_grid(&self, img: &mut RgbImage) {
-        let (top, bottom) = (self.py(self.hi) as u32, self.py(self.lo) as u32);
-        let (left, right) = (self.px(-self.reach) as u32, self.px(self.reach) as u32);
+    /// One-pixel lines at every integer `x` (the zero crossings of interpolating kernels) and
+    /// at `y = 0` and `y = 1`.
+    fn draw_grid(&self, canvas: &mut Canvas) {
+        let (top, bottom) = (self.py(self.hi), self.py(self.lo));
+        let (left, right) = (self.px(-self.reach), self.px(self.reach));
         let reach = self.reach as i32;
         for i in -reach..=reach {
             let colour = if i == 0 { AXIS } else { GRID };
-            let x = self.px(f64::from(i)).round() as u32;
-            (top..=bottom).for_each(|y| img.put_pixel(x, y, Rgb(colour)));
+            let x = self.px(f64::from(i)).round() + 0.5;
+            canvas.fill((x, top), (x, bottom), colour);
         }
         for (v, colour) in [(1.0, GRID), (0.0, AXIS)] {
-            let y = self.py(v).round() as u32;
-            (left..=right).for_each(|x| img.put_pixel(x, y, Rgb(colour)));
+            let y = self.py(v).round() + 0.5;
+            canvas.fill((left, y), (right, y), colour);
         }
     }
 
-    /// The curve with a 2-pixel pen: each sample adds coverage to the pixels it overlaps.
-    fn draw_curve(&self, img: &mut RgbImage, filter: Filter) {
+    /// The curve with a 2-pixel-wide pen.
+    fn draw_curve(&self, canvas: &mut Canvas, filter: Filter) {
         let (x0, x1) = (self.px(-self.reach), self.px(self.reach));
         let steps = ((x1 - x0) * 8.0) as u32;
-        let mut coverage = vec![0f64; (PANEL.0 * PANEL.1) as usize];
-        let (ox, oy) = (self.origin.0 as i64, self.origin.1 as i64);
-        let mut previous = None;
-        let mut points = Vec::new();
-        for s in 0..=steps {
-            let t = f64::from(s) / f64::from(steps);
-            let x = -self.reach + 2.0 * self.reach * t;
-            let (cx, cy) = (self.px(x), self.py(filter.eval(x)));
-            // A jump (the box's edges) is drawn as a vertical stroke from the previous sample.
-            let from = previous.unwrap_or(cy);
-            let n = ((cy - from).abs() * 2.0).ceil().max(1.0) as u32;
-            points.extend((1..=n).map(|k| (cx, from + (cy - from) * f64::from(k) / f64::from(n))));
-            previous = Some(cy);
-        }
-        for (cx, cy) in points {
-            for dy in -2..=2i64 {
-                for dx in -2..=2i64 {
-                    let (px, py) = (cx.floor() as i64 + dx, cy.floor() as i64 + dy);
-                    let d =
-                        ((px as f64 + 0.5 - cx).powi(2) + (py as f64 + 0.5 - cy).powi(2)).sqrt();
-                    let (lx, ly) = (px - ox, py - oy);
-                    if (0..i64::from(PANEL.0)).contains(&lx)
-                        && (0..i64::from(PANEL.1)).contains(&ly)
-                    {
-                        let c = &mut coverage[(ly * i64::from(PANEL.0) + lx) as usize];
-                        *c = c.max((1.5 - d).clamp(0.0, 1.0));
-                    }
-                }
-            }
-        }
-        for (i, &c) in coverage.iter().enumerate() {
-            if c > 0.0 {
-                let (x, y) = (
-                    ox as u32 + i as u32 % PANEL.0,
-                    oy as u32 + i as u32 / PANEL.0,
-                );
-                let p = img.get_pixel_mut(x, y);
-                for (v, ink) in p.0.iter_mut().zip(INK) {
-                    *v = (f64::from(*v) * (1.0 - c) + f64::from(ink) * c).round() as u8;
-                }
-            }
-        }
+        let points: Vec<_> = (0..=steps)
+            .map(|s| {
+                let x = -self.reach + 2.0 * self.reach * f64::from(s) / f64::from(steps);
+                (self.px(x), self.py(filter.eval(x)))
+            })
+            .collect();
+        canvas.stroke(&points, 1.0, INK);
     }
 }
-
-/// Draws `text` at `(x, y)` in the 3×5 font, each font pixel 2×2.
-fn draw_text(img: &mut RgbImage, text: &str, x: u32, y: u32) {
-    for (i, ch) in text.chars().enumerate() {
-        let Some(&(_, bits)) = FONT.iter().find(|(c, _)| *c == ch) else {
-            continue;
-        };
-        let left = x + i as u32 * 8;
-        for row in 0..5 {
-            for col in 0..3 {
-                if bits >> (14 - (row * 3 + col)) & 1 == 1 {
-                    for (dx, dy) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
-                        let (px, py) = (left + col * 2 + dx, y + row * 2 + dy);
-                        if px < img.width() && py < img.height() {
-                            img.put_pixel(px, py, Rgb(TEXT));
-                        }
-                    }
-                }
-            }
-        }
-    }
-}
-
-/// A 3×5 pixel font: five rows of three bits, top row first, left pixel the high bit.
-const FONT: [(char, u16); 39] = [
-    ('A', 0b010_101_111_101_101),
-    ('B', 0b110_101_110_101_110),
-    ('C', 0b011_100_100_100_011),
-    ('D', 0b110_101_101_101_110),
-    ('E', 0b111_100_110_100_111),
-    ('F', 0b111_100_110_100_100),
-    ('G', 0b011_100_101_101_011),
-    ('H', 0b101_101_111_101_101),
-    ('I', 0b111_010_010_010_111),
-    ('J', 0b001_001_001_101_010),
-    ('K', 0b101_101_110_101_101),
-    ('L', 0b100_100_100_100_111),
-    ('M', 0b101_111_111_101_101),
-    ('N', 0b110_101_101_101_101),
-    ('O', 0b010_101_101_101_010),
-    ('P', 0b110_101_110_100_100),
-    ('Q', 0b010_101_101_110_011),
-    ('R', 0b110_101_110_101_101),
-    ('S', 0b011_100_010_001_110),
-    ('T', 0b111_010_010_010_010),
-    ('U', 0b101_101_101_101_111),
-    ('V', 0b101_101_101_101_010),
-    ('W', 0b101_101_111_111_101),
-    ('X', 0b101_101_010_101_101),
-    ('Y', 0b101_101_010_010_010),
-    ('Z', 0b111_001_010_100_111),
-    ('0', 0b111_101_101_101_111),
-    ('1', 0b010_110_010_010_111),
-    ('2', 0b110_001_010_100_111),
-    ('3', 0b110_001_010_001_110),
-    ('4', 0b101_101_111_001_001),
-    ('5', 0b111_100_110_001_110),
-    ('6', 0b011_100_111_101_111),
-    ('7', 0b111_001_010_010_010),
-    ('8', 0b111_101_111_101_111),
-    ('9', 0b111_101_111_001_110),
-    (':', 0b000_010_000_010_000),
-    ('.', 0b000_000_000_000_010),
-    ('-', 0b000_000_111_000_000),
-];
 
 #[cfg(test)]
 mod tests {
@@ -240,7 +138,7 @@ mod tests {
         );
         // Far from the curve, above the peak and off the grid: paper.
         assert_eq!(one.get_pixel(x + 40, axes.py(1.08) as u32).0, PAPER);
-        // The label's first stroke: the T of TRIANGLE, its top bar at (10..16, 8..10).
+        // The label's first stroke: the T of triangle, its top bar at (10..16, 8..10).
         assert_eq!(one.get_pixel(10, 8).0, TEXT);
         assert_eq!(one.get_pixel(15, 9).0, TEXT);
     }
