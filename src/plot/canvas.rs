@@ -10,6 +10,9 @@ use image::{Rgb, RgbImage};
 
 use super::font;
 
+/// A point in pixel coordinates (pixel `(i, j)` covers `[i, i+1) × [j, j+1)`).
+type Point = (f64, f64);
+
 /// An RGB8 canvas.
 #[derive(Debug, Clone)]
 pub struct Canvas {
@@ -91,7 +94,7 @@ impl Canvas {
     }
 
     /// Blends `colour` over every pixel by its coverage under the union of round-pen segments.
-    fn cover(&mut self, segments: &[((f64, f64), (f64, f64))], r: f64, colour: [u8; 3]) {
+    fn cover(&mut self, segments: &[(Point, Point)], r: f64, colour: [u8; 3]) {
         let (w, h) = self.img.dimensions();
         let reach = r + 1.0;
         let (mut lo, mut hi) = (
