@@ -19,3 +19,4 @@ pub mod metrics;
 pub mod pattern;
 pub mod plot;
 pub mod resample;
+pub mod tradeoff;

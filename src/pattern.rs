@@ -142,26 +142,42 @@ pub fn linear_rgb(
 
 /// Render `pattern` into an sRGB-encoded 8- or 16-bit RGB image.
 pub fn render(pattern: Pattern, opts: PatternOptions) -> Result<DynamicImage, PatternError> {
+    render_reduced(pattern, opts, 1)
+}
+
+/// Render `pattern`, defined on a `opts.width`×`opts.height` image, at `factor` times smaller:
+/// each output pixel is the box average, in linear light, of `opts.supersample`² samples over the
+/// `factor`×`factor` pattern pixels it covers. This is the reference a downsizing filter is
+/// measured against (`resample::accuracy`): the light that falls on each output pixel.
+/// The output is `⌊width / factor⌋`×`⌊height / factor⌋`, at least 1×1.
+pub fn render_reduced(
+    pattern: Pattern,
+    opts: PatternOptions,
+    factor: u32,
+) -> Result<DynamicImage, PatternError> {
     for (what, v) in [
         ("width", opts.width),
         ("height", opts.height),
         ("cell", opts.cell),
         ("supersample", opts.supersample),
+        ("factor", factor),
     ] {
         if v == 0 {
             return Err(PatternError::Zero { what });
         }
     }
-    let (w, h) = (opts.width as usize, opts.height as usize);
+    let (width, height) = ((opts.width / factor).max(1), (opts.height / factor).max(1));
+    let (w, h) = (width as usize, height as usize);
     let n = opts.supersample;
+    let f = f64::from(factor);
     let mut linear = vec![[0f32; 3]; w * h];
     linear.par_chunks_mut(w).enumerate().for_each(|(j, row)| {
         for (i, px) in row.iter_mut().enumerate() {
             let mut sum = [0f64; 3];
             for sy in 0..n {
                 for sx in 0..n {
-                    let x = i as f64 + (f64::from(sx) + 0.5) / f64::from(n);
-                    let y = j as f64 + (f64::from(sy) + 0.5) / f64::from(n);
+                    let x = (i as f64 + (f64::from(sx) + 0.5) / f64::from(n)) * f;
+                    let y = (j as f64 + (f64::from(sy) + 0.5) / f64::from(n)) * f;
                     let v = linear_rgb(pattern, x, y, opts.width, opts.height, opts.cell);
                     for c in 0..3 {
                         sum[c] += v[c];
@@ -173,7 +189,6 @@ pub fn render(pattern: Pattern, opts: PatternOptions) -> Result<DynamicImage, Pa
         }
     });
     let encode = |v: f32, max: f32| (srgb::encode(v.clamp(0.0, 1.0)) * max).round();
-    let (width, height) = (opts.width, opts.height);
     Ok(if opts.sixteen_bit {
         let raw = linear
             .iter()
@@ -299,5 +314,33 @@ mod tests {
         let img = img.as_rgb16().unwrap();
         let distinct: std::collections::BTreeSet<u16> = img.pixels().map(|p| p.0[0]).collect();
         assert!(distinct.len() > 1000, "{}", distinct.len());
+    }
+
+    #[test]
+    fn a_reduced_pattern_averages_the_light_over_each_output_pixel() {
+        let cells = |cell, factor| {
+            let o = PatternOptions {
+                width: 16,
+                height: 16,
+                cell,
+                supersample: 4,
+                ..opts(16, 16)
+            };
+            render_reduced(Pattern::Checkerboard, o, factor)
+                .unwrap()
+                .to_rgb8()
+        };
+        // Cells of 1 pixel reduced twice: half the light, sRGB 188, everywhere.
+        let half = cells(1, 2);
+        assert_eq!(half.dimensions(), (8, 8));
+        assert!(half.pixels().all(|p| p.0 == [188; 3]));
+        // Cells of 4 reduced twice: cells of 2, pure black and white.
+        let coarse = cells(4, 2);
+        assert_eq!(coarse.get_pixel(0, 0).0, [0; 3]);
+        assert_eq!(coarse.get_pixel(2, 0).0, [255; 3]);
+        assert_eq!(
+            render_reduced(Pattern::Ramp, opts(4, 4), 0),
+            Err(PatternError::Zero { what: "factor" })
+        );
     }
 }

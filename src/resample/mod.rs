@@ -19,6 +19,7 @@
 //! kernels are functions of the distance in source pixels; shrinking stretches the kernel by the
 //! scale factor (antialiasing), enlarging does not (interpolation).
 
+mod accuracy;
 mod convolve;
 mod edge;
 mod filter;
@@ -34,6 +35,7 @@ mod size;
 mod transfer;
 mod weights;
 
+pub use accuracy::{FilterStudy, StudyError, filter_tradeoff};
 pub use convolve::{
     Convolution, ConvolveError, ConvolveOptions, Kernel, KernelError, MAX_BOX_RADIUS, convolve,
 };

@@ -1,0 +1,98 @@
+//! `toolkit tradeoff KNOB`: what accuracy costs in time, measured by the program itself — a
+//! table of each setting's time and error, and with `--plot` the error-vs-time chart.
+
+use std::io::Write;
+use std::process::ExitCode;
+
+use anyhow::Context;
+use clap::Subcommand;
+use image::DynamicImage;
+use toolkit::io::{self, Location};
+use toolkit::resample::{FilterStudy, filter_tradeoff};
+use toolkit::tradeoff::{Table, chart};
+
+use super::common::write_json;
+
+/// Arguments of `toolkit tradeoff`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    #[command(subcommand)]
+    knob: Knob,
+    #[command(flatten)]
+    report: Report,
+}
+
+/// The knobs measured.
+#[derive(Debug, Subcommand)]
+enum Knob {
+    /// Resampling filters: a zone plate downsized with each, against the ideal low-pass
+    /// (aliasing above Nyquist, detail below it) and the area-averaged zone plate.
+    Resize(ResizeArgs),
+}
+
+/// Arguments of `toolkit tradeoff resize`.
+#[derive(Debug, clap::Args)]
+struct ResizeArgs {
+    /// Side of the source zone plate in pixels.
+    #[arg(long, value_name = "N", default_value_t = FilterStudy::default().size)]
+    size: u32,
+    /// How many times smaller the output is.
+    #[arg(long, value_name = "K", default_value_t = FilterStudy::default().factor)]
+    factor: u32,
+    /// Timed runs per setting (the median is reported).
+    #[arg(long, value_name = "N", default_value_t = FilterStudy::default().runs)]
+    runs: usize,
+}
+
+/// How the table is reported.
+#[derive(Debug, clap::Args)]
+struct Report {
+    /// Print the table as JSON instead of text.
+    #[arg(long, global = true)]
+    json: bool,
+    /// Also draw the error-vs-time chart as a PNG (`-` for standard output).
+    #[arg(long, value_name = "PNG", global = true)]
+    plot: Option<String>,
+}
+
+pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    let table = match args.knob {
+        Knob::Resize(a) => filter_tradeoff(&FilterStudy {
+            size: a.size,
+            factor: a.factor,
+            runs: a.runs,
+        })?,
+    };
+    report(&table, &args.report)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Prints `table` (to standard error when the chart goes to standard output) and draws it.
+fn report(table: &Table, report: &Report) -> anyhow::Result<()> {
+    let plot = report.plot.as_deref().map(Location::parse);
+    let mut out: Box<dyn Write> = match plot {
+        Some(Location::Std) => Box::new(std::io::stderr()),
+        _ => Box::new(std::io::stdout()),
+    };
+    if report.json {
+        write_json(&mut out, &table.json())?;
+    } else {
+        let front: Vec<&str> = table
+            .frontier()
+            .iter()
+            .map(|r| r.setting.as_str())
+            .collect();
+        let charted = &table.measures[table.charted].name;
+        let text = format!(
+            "{}\nfrontier ({charted} vs time, fastest first): {}\n",
+            table.text(),
+            front.join(", ")
+        );
+        out.write_all(text.as_bytes())
+            .context("cannot write the table")?;
+    }
+    if let Some(location) = plot {
+        io::write_image(&DynamicImage::ImageRgb8(chart(table)), &location, None)?;
+    }
+    Ok(())
+}
