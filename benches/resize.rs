@@ -12,10 +12,16 @@
 //! values (`--colorspace srgb`, what fast_image_resize's 27 ms and libvips' 32 ms measure).
 //! The input is the zone plate supersampled 2x2 (rings up to Nyquist: every tap matters, nothing
 //! is flat) with seeded grain so neighbouring rows differ.
+//!
+//! `fir/...` runs the peer, the `fast_image_resize` crate (Lanczos 3 convolution, its AVX2 path,
+//! its rayon feature, so it uses the same pool and thread count), in the same run on the same
+//! input: `fir/*/srgb` on the stored values; `fir/*/linear` through its sRGB mapper (to 16-bit
+//! linear, resize, back), its way of resizing in linear light.
 
 use std::hint::black_box;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use fast_image_resize as fir;
 use image::{DynamicImage, RgbImage};
 use toolkit::pattern::{self, Pattern, PatternOptions};
 use toolkit::resample::{Colorspace, Filter, ResizeOptions, resize};
@@ -67,6 +73,39 @@ fn bench(c: &mut Criterion) {
                 b.iter(|| resize(black_box(&img), &opts).expect("a valid resize"))
             });
         }
+        let src = fir::images::Image::from_vec_u8(
+            from,
+            from,
+            img.to_rgb8().into_raw(),
+            fir::PixelType::U8x3,
+        )
+        .expect("a valid buffer");
+        let lanczos3 = fir::ResizeOptions::new()
+            .resize_alg(fir::ResizeAlg::Convolution(fir::FilterType::Lanczos3));
+        let mut resizer = fir::Resizer::new();
+        group.bench_function(format!("fir/{name}/srgb"), |b| {
+            b.iter(|| {
+                let mut dst = fir::images::Image::new(to, to, fir::PixelType::U8x3);
+                resizer
+                    .resize(black_box(&src), &mut dst, &lanczos3)
+                    .expect("a valid resize");
+                dst
+            })
+        });
+        let mapper = fir::create_srgb_mapper();
+        group.bench_function(format!("fir/{name}/linear"), |b| {
+            b.iter(|| {
+                let mut linear = fir::images::Image::new(from, from, fir::PixelType::U16x3);
+                mapper.forward_map(black_box(&src), &mut linear).expect("maps");
+                let mut small = fir::images::Image::new(to, to, fir::PixelType::U16x3);
+                resizer
+                    .resize(&linear, &mut small, &lanczos3)
+                    .expect("a valid resize");
+                let mut dst = fir::images::Image::new(to, to, fir::PixelType::U8x3);
+                mapper.backward_map(&small, &mut dst).expect("maps");
+                dst
+            })
+        });
     }
     group.finish();
 }

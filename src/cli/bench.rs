@@ -1,7 +1,7 @@
-//! `toolkit bench yuv-invert`: time the library's inversion kernel in memory (no decoding, no
-//! encoding) so it can be run side by side with a peer in one script (`benches/peers/`), on the
-//! same input and thread count. The criterion benchmark (`benches/yuv.rs`) measures the same
-//! kernel but cannot be interleaved with another program's timings.
+//! `toolkit bench JOB`: time a library kernel in memory (no decoding, no encoding) so it can be
+//! run side by side with a peer in one script (`benches/peers/`), on the same input and thread
+//! count. The criterion benchmarks (`benches/`) measure the same kernels but cannot be
+//! interleaved with another program's timings.
 
 use std::process::ExitCode;
 use std::time::Instant;
@@ -10,6 +10,7 @@ use clap::{Subcommand, ValueEnum};
 use image::{DynamicImage, RgbImage};
 use serde::Serialize;
 use toolkit::color::invert::{self, ClampMode, ClampStats, InvertOptions, LumaMode, Quantize};
+use toolkit::resample::{Colorspace, Filter, RotateOptions, rotate};
 
 use super::common::{InputOptions, print_json};
 
@@ -24,6 +25,92 @@ pub struct Args {
 enum Job {
     /// Time the `yuv-invert` kernel on an image held in memory; print median ms and Mpixel/s.
     YuvInvert(InvertArgs),
+    /// Time `rotate` on an image held in memory; print median ms and output Mpixel/s.
+    Rotate(RotateArgs),
+}
+
+/// Arguments of `toolkit bench rotate`.
+#[derive(Debug, clap::Args)]
+struct RotateArgs {
+    /// Input image (converted to 8-bit RGB).
+    image: String,
+    /// The angle in degrees.
+    #[arg(long, value_name = "A", default_value_t = 30.0, allow_negative_numbers = true)]
+    degrees: f64,
+    /// Resampling filter.
+    #[arg(long, default_value = "lanczos3", value_parser = super::filters::parse_filter)]
+    filter: Filter,
+    /// Filter the stored sRGB values instead of linear light.
+    #[arg(long)]
+    srgb: bool,
+    /// Timed runs (the median is reported).
+    #[arg(long, value_name = "N", default_value_t = 9)]
+    repeat: usize,
+    /// Untimed runs first.
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    warmup: usize,
+    /// Worker threads (default: one per logical CPU).
+    #[arg(long, value_name = "T")]
+    threads: Option<usize>,
+    /// Print the result as JSON.
+    #[arg(long)]
+    json: bool,
+    #[command(flatten)]
+    input: InputOptions,
+}
+
+/// Median, extremes and every sample of repeated timed runs, in milliseconds.
+#[derive(Debug, Serialize)]
+struct Timing {
+    median_ms: f64,
+    min_ms: f64,
+    max_ms: f64,
+    samples_ms: Vec<f64>,
+}
+
+impl Timing {
+    /// Runs `setup` (untimed) then `f` (timed) on `state`, `warmup + repeat` times, keeping the
+    /// last `repeat` times and `f`'s last result.
+    fn measure<S, T>(
+        warmup: usize,
+        repeat: usize,
+        state: &mut S,
+        mut setup: impl FnMut(&mut S),
+        mut f: impl FnMut(&mut S) -> anyhow::Result<T>,
+    ) -> anyhow::Result<(Timing, T)> {
+        anyhow::ensure!(repeat > 0, "--repeat 0: expected at least 1 run");
+        let mut samples_ms = Vec::with_capacity(repeat);
+        let mut last = None;
+        for run in 0..warmup + repeat {
+            setup(state);
+            let start = Instant::now();
+            let out = f(state)?;
+            let ms = start.elapsed().as_secs_f64() * 1e3;
+            if run >= warmup {
+                samples_ms.push(ms);
+            }
+            last = Some(out);
+        }
+        let mut sorted = samples_ms.clone();
+        sorted.sort_by(f64::total_cmp);
+        let timing = Timing {
+            median_ms: median(&sorted),
+            min_ms: sorted[0],
+            max_ms: sorted[sorted.len() - 1],
+            samples_ms,
+        };
+        Ok((timing, last.expect("at least one run")))
+    }
+}
+
+/// A pool of `threads` workers (default: one per logical CPU).
+fn pool(threads: Option<usize>) -> anyhow::Result<rayon::ThreadPool> {
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(t) = threads {
+        anyhow::ensure!(t > 0, "--threads 0: expected at least 1 thread");
+        builder = builder.num_threads(t);
+    }
+    Ok(builder.build()?)
 }
 
 /// Arguments of `toolkit bench yuv-invert`.
@@ -86,11 +173,9 @@ struct Report<'a> {
     threads: usize,
     options: InvertOptions,
     repeat: usize,
-    median_ms: f64,
-    min_ms: f64,
-    max_ms: f64,
     mpixel_per_s: f64,
-    samples_ms: Vec<f64>,
+    #[serde(flatten)]
+    timing: Timing,
     stats: ClampStats,
 }
 
@@ -98,11 +183,64 @@ struct Report<'a> {
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     match args.job {
         Job::YuvInvert(args) => run_invert(args),
+        Job::Rotate(args) => run_rotate(args),
     }
 }
 
+fn run_rotate(args: RotateArgs) -> anyhow::Result<ExitCode> {
+    let src = DynamicImage::ImageRgb8(args.input.read(&args.image)?.to_rgb8());
+    let options = RotateOptions {
+        filter: Some(args.filter),
+        colorspace: if args.srgb {
+            Colorspace::Srgb
+        } else {
+            Colorspace::Linear
+        },
+        ..RotateOptions::new(args.degrees)
+    };
+    let pool = pool(args.threads)?;
+    let (timing, out) = Timing::measure(
+        args.warmup,
+        args.repeat,
+        &mut (),
+        |_| (),
+        |_| Ok(pool.install(|| rotate(&src, &options))?),
+    )?;
+    let pixels = f64::from(out.width()) * f64::from(out.height());
+    let report = serde_json::json!({
+        "job": "rotate",
+        "input": args.image,
+        "width": out.width(),
+        "height": out.height(),
+        "degrees": args.degrees,
+        "filter": args.filter.to_string(),
+        "colorspace": if args.srgb { "srgb" } else { "linear" },
+        "threads": pool.current_num_threads(),
+        "repeat": args.repeat,
+        "mpixel_per_s": pixels / timing.median_ms / 1e3,
+        "timing": timing,
+    });
+    if args.json {
+        print_json(&report)?;
+    } else {
+        println!(
+            "rotate {} by {}° with {} to {}x{}, threads {}: median {:.2} ms, min {:.2} ms, max {:.2} ms over {} runs",
+            args.image,
+            args.degrees,
+            args.filter,
+            out.width(),
+            out.height(),
+            pool.current_num_threads(),
+            timing.median_ms,
+            timing.min_ms,
+            timing.max_ms,
+            args.repeat
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
 fn run_invert(args: InvertArgs) -> anyhow::Result<ExitCode> {
-    anyhow::ensure!(args.repeat > 0, "--repeat 0: expected at least 1 run");
     anyhow::ensure!(args.size > 0, "--size 0: expected at least 1 pixel");
     let options = InvertOptions {
         luma: LumaMode::Set(0.5),
@@ -131,28 +269,15 @@ fn run_invert(args: InvertArgs) -> anyhow::Result<ExitCode> {
         Layout::Rgb16 => DynamicImage::ImageRgb16(src.to_rgb16()),
         Layout::Rgba16 => DynamicImage::ImageRgba16(src.to_rgba16()),
     };
-    let mut builder = rayon::ThreadPoolBuilder::new();
-    if let Some(t) = args.threads {
-        anyhow::ensure!(t > 0, "--threads 0: expected at least 1 thread");
-        builder = builder.num_threads(t);
-    }
-    let pool = builder.build()?;
-    let mut samples_ms = Vec::with_capacity(args.repeat);
-    let mut stats = ClampStats::default();
+    let pool = pool(args.threads)?;
     // One work buffer, refilled by copying: no allocation or page fault inside the timed region.
-    let mut work = src.clone();
-    for run in 0..args.warmup + args.repeat {
-        copy_pixels(&src, &mut work);
-        let start = Instant::now();
-        stats = pool.install(|| invert::invert_image(&mut work, &options))?;
-        let ms = start.elapsed().as_secs_f64() * 1e3;
-        if run >= args.warmup {
-            samples_ms.push(ms);
-        }
-    }
-    let mut sorted = samples_ms.clone();
-    sorted.sort_by(f64::total_cmp);
-    let median_ms = median(&sorted);
+    let (timing, stats) = Timing::measure(
+        args.warmup,
+        args.repeat,
+        &mut src.clone(),
+        |work| copy_pixels(&src, work),
+        |work| Ok(pool.install(|| invert::invert_image(work, &options))?),
+    )?;
     let pixels = f64::from(src.width()) * f64::from(src.height());
     let report = Report {
         job: "yuv-invert",
@@ -163,11 +288,8 @@ fn run_invert(args: InvertArgs) -> anyhow::Result<ExitCode> {
         threads: pool.current_num_threads(),
         options,
         repeat: args.repeat,
-        median_ms,
-        min_ms: sorted[0],
-        max_ms: sorted[sorted.len() - 1],
-        mpixel_per_s: pixels / median_ms / 1e3,
-        samples_ms,
+        mpixel_per_s: pixels / timing.median_ms / 1e3,
+        timing,
         stats,
     };
     if args.json {
@@ -179,10 +301,10 @@ fn run_invert(args: InvertArgs) -> anyhow::Result<ExitCode> {
             report.height,
             report.layout,
             report.threads,
-            report.median_ms,
+            report.timing.median_ms,
             report.mpixel_per_s,
-            report.min_ms,
-            report.max_ms,
+            report.timing.min_ms,
+            report.timing.max_ms,
             report.repeat
         );
     }
