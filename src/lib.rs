@@ -10,6 +10,8 @@
 //!   aliasing, banding and gamut problems.
 //! * [`resample`]: reconstruction filters, edge modes, exact weight tables and `resize` (linear
 //!   light, premultiplied alpha, 8/16-bit and float).
+//! * [`project`]: the lecture's projections and the one camera that projects points and generates
+//!   eye rays (shared with the ray tracer).
 #![forbid(unsafe_code)]
 #![warn(missing_docs, missing_debug_implementations)]
 
@@ -17,4 +19,5 @@ pub mod color;
 pub mod io;
 pub mod metrics;
 pub mod pattern;
+pub mod project;
 pub mod resample;
