@@ -7,13 +7,22 @@
 //! * [`Frame`], [`Handedness`] (`frame.rs`): the (u, v, w) frame by Gram–Schmidt, in the lecture's
 //!   right-handed convention or the course scene files' one.
 //! * [`FieldOfView`], [`Window`], [`Extent`], [`Axis`] (`window.rs`): the image rectangle.
+//! * [`Sensor`], [`fov_deg`], [`focal_mm_for_fov`], [`magnification`] (`lens.rs`): lenses and
+//!   sensors; [`parse_length_mm`], [`parse_angle_deg`] (`units.rs`): values with units.
 
 mod camera;
 mod error;
 mod frame;
+mod lens;
+mod units;
 mod window;
 
 pub use camera::{Camera, CameraSpec, Projected, Projection, Ray, View};
 pub use error::CameraError;
 pub use frame::{Frame, Handedness};
+pub use lens::{
+    Magnification, SENSORS, Sensor, SensorError, equivalent_focal_mm, focal_mm_for_fov, fov_deg,
+    magnification,
+};
+pub use units::{UnitError, parse_angle_deg, parse_length_mm};
 pub use window::{Axis, Extent, FieldOfView, Window, full_deg_from_tan_half, tan_half_deg};
