@@ -78,4 +78,14 @@ pub enum CameraError {
         /// The image-plane normal (pointing from the eye into the scene).
         normal: String,
     },
+    /// A parameter outside the range it must lie in.
+    #[error("{what} {value}: expected {expected}")]
+    OutOfRange {
+        /// Which parameter.
+        what: &'static str,
+        /// The value given.
+        value: f64,
+        /// The range, in words.
+        expected: &'static str,
+    },
 }

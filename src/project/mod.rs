@@ -9,15 +9,23 @@
 //! * [`FieldOfView`], [`Window`], [`Extent`], [`Axis`] (`window.rs`): the image rectangle.
 //! * [`Sensor`], [`fov_deg`], [`focal_mm_for_fov`], [`magnification`] (`lens.rs`): lenses and
 //!   sensors; [`parse_length_mm`], [`parse_angle_deg`] (`units.rs`): values with units.
+//! * [`Axonometric`] (`axonometric.rs`): isometric, dimetric and trimetric view directions.
+//! * [`Wireframe`] (`wire.rs`): OBJ edges and the built-in objects; [`Canvas`], [`sheet`]
+//!   (`draw.rs`): antialiased wireframe drawings and the sheet of classical views.
 
+mod axonometric;
 mod camera;
+mod draw;
 mod error;
 mod frame;
 mod lens;
 mod units;
 mod window;
+mod wire;
 
+pub use axonometric::Axonometric;
 pub use camera::{Camera, CameraSpec, Projected, Projection, Ray, View};
+pub use draw::{Canvas, LINE_WIDTH_PX, SHEET_VIEWS, classical_views, sheet};
 pub use error::CameraError;
 pub use frame::{Frame, Handedness};
 pub use lens::{
@@ -26,3 +34,4 @@ pub use lens::{
 };
 pub use units::{UnitError, parse_angle_deg, parse_length_mm};
 pub use window::{Axis, Extent, FieldOfView, Window, full_deg_from_tan_half, tan_half_deg};
+pub use wire::{BUILT_IN, WireError, Wireframe};
