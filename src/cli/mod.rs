@@ -6,7 +6,9 @@ mod common;
 mod compare;
 mod convolve;
 mod filters;
+mod fov;
 mod pattern;
+mod project;
 mod resize;
 mod rotate;
 mod yuv;
@@ -43,6 +45,11 @@ enum Command {
     Rotate(rotate::Args),
     /// Filter with a kernel, a Gaussian, a box or an unsharp mask.
     Convolve(convolve::Args),
+    /// Field of view from a focal length and sensor, or the focal length for an angle.
+    Fov(fov::Args),
+    /// Project points through a camera (perspective, shifted, orthographic, oblique,
+    /// axonometric); --draw draws a wireframe, --sheet the nine classical views.
+    Project(Box<project::Args>),
 }
 
 /// Parse the command line and run the chosen subcommand.
@@ -66,5 +73,7 @@ pub fn run() -> anyhow::Result<ExitCode> {
         Command::Filters(args) => filters::run(args),
         Command::Rotate(args) => rotate::run(args),
         Command::Convolve(args) => convolve::run(args),
+        Command::Fov(args) => fov::run(args),
+        Command::Project(args) => project::run(*args),
     }
 }

@@ -12,6 +12,7 @@
 //! * [`Axonometric`] (`axonometric.rs`): isometric, dimetric and trimetric view directions.
 //! * [`Wireframe`] (`wire.rs`): OBJ edges and the built-in objects; [`Canvas`], [`sheet`]
 //!   (`draw.rs`): antialiased wireframe drawings and the sheet of classical views.
+//! * [`parse_points`] (`points.rs`): point lists as CSV or whitespace-separated text.
 
 mod axonometric;
 mod camera;
@@ -19,6 +20,7 @@ mod draw;
 mod error;
 mod frame;
 mod lens;
+mod points;
 mod units;
 mod window;
 mod wire;
@@ -32,6 +34,7 @@ pub use lens::{
     Magnification, SENSORS, Sensor, SensorError, equivalent_focal_mm, focal_mm_for_fov, fov_deg,
     magnification,
 };
+pub use points::{PointsError, parse_points, parse_vec3};
 pub use units::{UnitError, parse_angle_deg, parse_length_mm};
 pub use window::{Axis, Extent, FieldOfView, Window, full_deg_from_tan_half, tan_half_deg};
 pub use wire::{BUILT_IN, WireError, Wireframe};
