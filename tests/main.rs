@@ -5,6 +5,7 @@ mod compare;
 mod convolve;
 mod io;
 mod pattern;
+mod project;
 mod resize;
 mod rotate;
 mod util;

@@ -17,10 +17,10 @@ use super::common::{parse_size, print_json};
 #[command(group(clap::ArgGroup::new("lens").required(true).args(["focal", "angle"])))]
 pub struct Args {
     /// Focal length (mm if no unit; also cm, in, m), e.g. 50mm.
-    #[arg(long, value_name = "LENGTH", value_parser = length)]
+    #[arg(long, value_name = "LENGTH", value_parser = length, allow_hyphen_values = true)]
     focal: Option<f64>,
     /// A field of view (degrees if no unit; also rad) to find the focal length for, e.g. 27deg.
-    #[arg(long, value_name = "ANGLE", value_parser = angle)]
+    #[arg(long, value_name = "ANGLE", value_parser = angle, allow_hyphen_values = true)]
     angle: Option<f64>,
     /// The extent --angle measures: vertical, horizontal or diagonal.
     #[arg(long, value_enum, default_value_t = AxisArg::Vertical)]
@@ -30,7 +30,7 @@ pub struct Args {
           conflicts_with = "crop_factor")]
     sensor: Sensor,
     /// A sensor this many times smaller than full frame (same 3:2 shape), instead of --sensor.
-    #[arg(long, value_name = "K")]
+    #[arg(long, value_name = "K", allow_hyphen_values = true)]
     crop_factor: Option<f64>,
     /// Also give the focal length with the same diagonal field of view on this sensor
     /// (default full-frame: the "35 mm equivalent").
@@ -38,10 +38,10 @@ pub struct Args {
           default_missing_value = "full-frame")]
     equivalent: Option<Sensor>,
     /// Distance to an object (with --size): how large it is on the sensor.
-    #[arg(long, value_name = "LENGTH", value_parser = length, requires = "size")]
+    #[arg(long, value_name = "LENGTH", value_parser = length, requires = "size", allow_hyphen_values = true)]
     distance: Option<f64>,
     /// Size of the object at --distance.
-    #[arg(long, value_name = "LENGTH", value_parser = length, requires = "distance")]
+    #[arg(long, value_name = "LENGTH", value_parser = length, requires = "distance", allow_hyphen_values = true)]
     size: Option<f64>,
     /// Image size in pixels, to give the object's size in pixels.
     #[arg(long, value_name = "WxH", value_parser = parse_size)]

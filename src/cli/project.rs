@@ -47,13 +47,13 @@ pub struct Args {
     #[arg(long, value_enum, default_value_t = HandArg::Right)]
     handedness: HandArg,
     /// Full field of view across --axis (degrees if no unit) [default: 60deg].
-    #[arg(long, value_name = "ANGLE", value_parser = angle, conflicts_with_all = ["half_angle", "focal"])]
+    #[arg(long, value_name = "ANGLE", value_parser = angle, conflicts_with_all = ["half_angle", "focal"], allow_hyphen_values = true)]
     fov: Option<f64>,
     /// Half of the vertical field of view: the course scene format's `ha`.
-    #[arg(long, value_name = "ANGLE", value_parser = angle, conflicts_with = "focal")]
+    #[arg(long, value_name = "ANGLE", value_parser = angle, conflicts_with = "focal", allow_hyphen_values = true)]
     half_angle: Option<f64>,
     /// Focal length (mm if no unit) with --sensor, instead of --fov.
-    #[arg(long, value_name = "LENGTH", value_parser = length)]
+    #[arg(long, value_name = "LENGTH", value_parser = length, allow_hyphen_values = true)]
     focal: Option<f64>,
     /// Sensor for --focal: full-frame, aps-c, aps-c-canon, m43, 1in, super35 or WxH with a unit.
     #[arg(long, value_name = "SENSOR", default_value = "full-frame", value_parser = sensor)]
@@ -69,13 +69,23 @@ pub struct Args {
     #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, allow_hyphen_values = true)]
     plane_normal: Option<DVec3>,
     /// View-volume size across --axis for parallel kinds, in world units.
-    #[arg(long, value_name = "SIZE", default_value_t = 2.0)]
+    #[arg(
+        long,
+        value_name = "SIZE",
+        default_value_t = 2.0,
+        allow_hyphen_values = true
+    )]
     view_size: f64,
     /// Oblique: the image direction receding points move in (degrees if no unit).
-    #[arg(long, value_name = "ANGLE", value_parser = angle, default_value = "45")]
+    #[arg(long, value_name = "ANGLE", value_parser = angle, default_value = "45", allow_hyphen_values = true)]
     angle: f64,
     /// Oblique: image displacement per unit depth (1 cavalier, 0.5 cabinet).
-    #[arg(long, value_name = "K", default_value_t = 0.5)]
+    #[arg(
+        long,
+        value_name = "K",
+        default_value_t = 0.5,
+        allow_hyphen_values = true
+    )]
     depth_scale: f64,
     /// Dimetric and trimetric: the viewer's elevation above the x-z plane (degrees)
     /// [default: 19.47 dimetric (1:1:½), 25 trimetric].
