@@ -10,6 +10,14 @@ fn stdout(args: &[&str]) -> String {
     String::from_utf8(out.stdout).unwrap()
 }
 
+/// Running `args` exits 2 with `want` in the error message.
+fn assert_fails(dir: &Dir, args: &[&str], want: &str) {
+    let out = toolkit(dir).args(args).output().unwrap();
+    assert_eq!(out.status.code(), Some(2), "{args:?}");
+    let err = stderr_of(&out);
+    assert!(err.contains(want), "{args:?}: {err}");
+}
+
 fn json(args: &[&str]) -> serde_json::Value {
     serde_json::from_str(&stdout(args)).unwrap()
 }
@@ -100,13 +108,7 @@ fn fov_errors_are_clear() {
         ),
         (&["fov"][..], "--focal"),
     ] {
-        let out = toolkit(&dir).args(args).output().unwrap();
-        assert_eq!(out.status.code(), Some(2), "{args:?}");
-        assert!(
-            stderr_of(&out).contains(want),
-            "{args:?}: {}",
-            stderr_of(&out)
-        );
+        assert_fails(&dir, args, want);
     }
 }
 
@@ -252,13 +254,7 @@ fn project_errors_are_clear() {
             "unknown object 'teapot'",
         ),
     ] {
-        let out = toolkit(&dir).args(args).output().unwrap();
-        assert_eq!(out.status.code(), Some(2), "{args:?}");
-        assert!(
-            stderr_of(&out).contains(want),
-            "{args:?}: {}",
-            stderr_of(&out)
-        );
+        assert_fails(&dir, args, want);
     }
     assert!(!dir.path("x.png").exists());
 }
