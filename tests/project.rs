@@ -46,7 +46,7 @@ fn fov_reproduces_the_lecture_table() {
 
 #[test]
 fn fov_angle_gives_the_focal_length_and_equivalents() {
-    // 27° vertical on 24 mm: f = 12 / tan(13.5°) = 49.9790 mm.
+    // 27° vertical on 24 mm: f = 12 / tan(13.5°) = 49.9836 mm.
     let v = json(&["fov", "--angle", "27deg", "--axis", "vertical", "--json"]);
     let f = v["focal_mm"].as_f64().unwrap();
     assert!((f - 12.0 / 13.5f64.to_radians().tan()).abs() < 1e-9, "{f}");
