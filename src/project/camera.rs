@@ -26,8 +26,10 @@
 //!   image position (`None`) and `in_front == false`.
 //! * [`Camera::unproject`]`(pixel, depth) -> DVec3` is its inverse: the point on the eye ray
 //!   through `pixel` at that depth.
+//! * [`Camera::camera_from_world`] and [`Camera::pixel_from_world`] give the same maps as `glam`
+//!   `DMat4`s.
 
-use glam::{DMat3, DMat4, DVec2, DVec3};
+use glam::{DMat3, DMat4, DVec2, DVec3, DVec4};
 
 use super::CameraError;
 use super::frame::{self, Frame, Handedness, finite, show};
@@ -440,6 +442,42 @@ impl Camera {
             r.z_axis.extend(0.0),
             t.extend(1.0),
         )
+    }
+
+    /// The whole projection as one homogeneous matrix, for pipelines that want one (a GPU, a
+    /// rasteriser): `pixel_from_world().project_point3(p)` is `(column, row, z)` with z = depth
+    /// for parallel cameras and d / depth for perspective ones (monotone, like a reversed depth
+    /// buffer). [`project`](Self::project) is the exact path (it subtracts the eye first and
+    /// reports points behind the eye); this product rounds a little more.
+    pub fn pixel_from_world(&self) -> DMat4 {
+        let w = &self.window;
+        let sx = f64::from(self.width) / w.width();
+        let sy = f64::from(self.height) / w.height();
+        // Columns (glam is column-major): column = (u − l)·sx, row = (t − v)·sy.
+        let pixel_from_plane = DMat4::from_cols(
+            DVec4::new(sx, 0.0, 0.0, 0.0),
+            DVec4::new(0.0, -sy, 0.0, 0.0),
+            DVec4::new(0.0, 0.0, 1.0, 0.0),
+            DVec4::new(-w.left * sx, w.top * sy, 0.0, 1.0),
+        );
+        let plane_from_camera = match self.rays {
+            // Rows: (d, 0, 0, 0), (0, d, 0, 0), (0, 0, 0, d), (0, 0, −1, 0): the lecture's
+            // y' = d·y / z with z = −z_camera.
+            Rays::Perspective { d } => DMat4::from_cols(
+                DVec4::new(d, 0.0, 0.0, 0.0),
+                DVec4::new(0.0, d, 0.0, 0.0),
+                DVec4::new(0.0, 0.0, 0.0, -1.0),
+                DVec4::new(0.0, 0.0, d, 0.0),
+            ),
+            // Rows: (1, 0, −shear.x, 0), (0, 1, −shear.y, 0), (0, 0, −1, 0), (0, 0, 0, 1).
+            Rays::Parallel { shear, .. } => DMat4::from_cols(
+                DVec4::X,
+                DVec4::Y,
+                DVec4::new(-shear.x, -shear.y, -1.0, 0.0),
+                DVec4::W,
+            ),
+        };
+        pixel_from_plane * plane_from_camera * self.camera_from_world()
     }
 }
 

@@ -461,6 +461,31 @@ fn camera_from_world_matches_the_frame() {
     }
 }
 
+#[test]
+fn pixel_from_world_matches_project() {
+    for cam in every_kind() {
+        let m = cam.pixel_from_world();
+        for p in [
+            DVec3::new(0.3, 1.2, 3.0),
+            DVec3::new(-4.0, 7.0, 20.0),
+            DVec3::new(2.0, -1.0, 100.0),
+        ] {
+            let q = cam.project(p);
+            let got = m.project_point3(p);
+            let px = q.pixel.unwrap();
+            assert!(
+                (got.truncate() - px).length() < 1e-9 * px.length().max(1.0),
+                "{cam:?}: {got} vs {px}"
+            );
+            let z = match cam.projection_distance() {
+                Some(d) => d / q.depth,
+                None => q.depth,
+            };
+            assert!((got.z - z).abs() < 1e-12 * z.abs().max(1.0), "{got} vs {z}");
+        }
+    }
+}
+
 fn vec3(range: f64) -> impl Strategy<Value = DVec3> {
     (-range..range, -range..range, -range..range).prop_map(|(x, y, z)| DVec3::new(x, y, z))
 }
