@@ -299,7 +299,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     if let Some(out) = &args.draw {
         let wire = wireframe(&args.object)?;
         let img = if args.sheet {
-            sheet(&wire, args.size.0, args.size.1)?
+            sheet(&wire, &points, args.size.0, args.size.1)?
         } else {
             let cam = args.camera()?;
             let mut canvas = Canvas::new(cam.width(), cam.height());

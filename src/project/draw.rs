@@ -301,14 +301,19 @@ pub fn classical_views(
     ])
 }
 
-/// The nine classical views of `wire` side by side, three to a row, each panel `width` ×
-/// `height` pixels, separated by grey lines.
-pub fn sheet(wire: &Wireframe, width: u32, height: u32) -> Result<RgbImage, CameraError> {
+/// The nine classical views of `wire` (and `points`) side by side, three to a row, each panel
+/// `width` × `height` pixels, separated by grey lines.
+pub fn sheet(
+    wire: &Wireframe,
+    points: &[DVec3],
+    width: u32,
+    height: u32,
+) -> Result<RgbImage, CameraError> {
     let views = classical_views(wire, width, height)?;
     let mut canvas = Canvas::new(3 * width, 3 * height);
     for (k, cam) in views.iter().enumerate() {
         let k = k as u32;
-        canvas.draw(cam, wire, &[], ((k % 3) * width, (k / 3) * height));
+        canvas.draw(cam, wire, points, ((k % 3) * width, (k / 3) * height));
     }
     let mut img = canvas.to_image();
     for (x, y, px) in img.enumerate_pixels_mut() {
@@ -408,7 +413,16 @@ mod tests {
         let a = three.project(DVec3::new(0.5, -0.5, 0.5)).pixel.unwrap();
         let b = three.project(DVec3::new(0.5, 0.5, 0.5)).pixel.unwrap();
         assert!((a.x - b.x).abs() > 0.5);
-        let img = sheet(&wire, 120, 90).unwrap();
+        let img = sheet(&wire, &[DVec3::ZERO], 120, 90).unwrap();
         assert_eq!(img.dimensions(), (360, 270));
+        // The point at the origin is marked (red) in all nine panels.
+        for k in 0..9u32 {
+            let (x0, y0) = ((k % 3) * 120, (k / 3) * 90);
+            let red = (x0..x0 + 120)
+                .flat_map(|x| (y0..y0 + 90).map(move |y| (x, y)))
+                .filter(|&(x, y)| img.get_pixel(x, y).0 == [255, 0, 0])
+                .count();
+            assert!(red >= 9, "panel {k}: {red}");
+        }
     }
 }
