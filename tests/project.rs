@@ -137,6 +137,21 @@ fn project_points_through_the_course_camera_as_csv() {
     assert_eq!(lines[2], "0,0,-1,,,,,-1,false,false");
     assert_eq!(lines[3], "0,0,0,,,,,0,false,false");
     assert!(!text.contains("inf") && !text.contains("NaN"));
+    // Extreme values print in exponent form, and a point almost on the eye plane of a 179.999°
+    // camera stays finite.
+    let text = stdout(&[
+        "project",
+        "--fov",
+        "179.999",
+        "--size",
+        "100x100",
+        "--point",
+        "1,1,-1e-300",
+    ]);
+    assert_eq!(
+        text.lines().nth(1).unwrap(),
+        "1,1,-1e-300,9.999999999999999e299,9.999999999999999e299,4.363323130117419e296,-4.363323130117419e296,1e-300,true,false"
+    );
 }
 
 #[test]

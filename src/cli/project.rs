@@ -322,23 +322,34 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         write_json(&mut out, &rows)?;
     } else {
         writeln!(out, "x,y,z,u,v,column,row,depth,in_front,inside")?;
-        let opt = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
+        let opt = |v: Option<f64>| v.map(num).unwrap_or_default();
         for r in &rows {
             writeln!(
                 out,
                 "{},{},{},{},{},{},{},{},{},{}",
-                r.point[0],
-                r.point[1],
-                r.point[2],
+                num(r.point[0]),
+                num(r.point[1]),
+                num(r.point[2]),
                 opt(r.u),
                 opt(r.v),
                 opt(r.column),
                 opt(r.row),
-                r.depth,
+                num(r.depth),
                 r.in_front,
                 r.inside
             )?;
         }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Shortest round-tripping decimal, in exponent form outside [1e-5, 1e16) so huge and tiny
+/// values stay readable (`1e300`, not 301 digits).
+fn num(x: f64) -> String {
+    let a = x.abs();
+    if a != 0.0 && !(1e-5..1e16).contains(&a) {
+        format!("{x:e}")
+    } else {
+        x.to_string()
+    }
 }
