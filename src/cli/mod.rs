@@ -6,7 +6,9 @@ mod common;
 mod compare;
 mod convolve;
 mod filters;
+mod fov;
 mod pattern;
+mod project;
 mod resize;
 mod rotate;
 mod tradeoff;
@@ -46,6 +48,11 @@ enum Command {
     Convolve(convolve::Args),
     /// Measure what accuracy costs in time for one knob: a table, and a chart with --plot.
     Tradeoff(tradeoff::Args),
+    /// Field of view from a focal length and sensor, or the focal length for an angle.
+    Fov(fov::Args),
+    /// Project points through a camera (perspective, shifted, orthographic, oblique,
+    /// axonometric); --draw draws a wireframe, --sheet the nine classical views.
+    Project(Box<project::Args>),
 }
 
 /// Parse the command line and run the chosen subcommand.
@@ -70,5 +77,7 @@ pub fn run() -> anyhow::Result<ExitCode> {
         Command::Rotate(args) => rotate::run(args),
         Command::Convolve(args) => convolve::run(args),
         Command::Tradeoff(args) => tradeoff::run(args),
+        Command::Fov(args) => fov::run(args),
+        Command::Project(args) => project::run(*args),
     }
 }
