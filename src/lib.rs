@@ -18,3 +18,4 @@ pub mod io;
 pub mod metrics;
 pub mod pattern;
 pub mod resample;
+pub mod trace;

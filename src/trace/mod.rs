@@ -1,0 +1,6 @@
+//! `trace`: the course ray tracer (Guy, UMN CSci 5607), exact to its scene format.
+//!
+//! The data path runs one way: a reader builds a [`scene::Scene`]; the renderer derives a plan of
+//! the effects the scene calls for, builds a BVH, traces, fills a film and quantises it.
+
+pub mod scene;
