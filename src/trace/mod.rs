@@ -3,4 +3,5 @@
 //! The data path runs one way: a reader builds a [`scene::Scene`]; the renderer derives a plan of
 //! the effects the scene calls for, builds a BVH, traces, fills a film and quantises it.
 
+pub mod parse;
 pub mod scene;
