@@ -24,3 +24,4 @@ pub fn shared_dir() -> Option<PathBuf> {
     );
     None
 }
+mod scenes;

@@ -2,7 +2,8 @@
 //! pools, the colon syntax's camera parts) and the checks that need it.
 //!
 //! Every value is checked where it is read, so an error points at its word: indices refer to
-//! elements already read (0-based, no forward references), radii and ior are positive, `ns` is
+//! elements already read (0-based, no forward references), radii are positive, ior too (an opaque
+//! material's `ior 0` is stored as 1: no ray refracts through it), `ns` is
 //! not negative, half-angles lie strictly between 0 and 90 degrees, spot angles satisfy
 //! 0 ≤ angle1 ≤ angle2 ≤ 180, directions are non-zero, and the camera's up vector is not parallel
 //! to its view. `max_vertices` and `max_normals` are allocation hints: a pool element before them,
@@ -144,14 +145,26 @@ impl Builder {
             Command::Background => scene.background = args.vec3()?,
             Command::AmbientLight => scene.ambient = args.vec3()?,
             Command::Material => {
-                let material = Material {
+                let mut material = Material {
                     ambient: args.vec3()?,
                     diffuse: args.vec3()?,
                     specular: args.vec3()?,
                     phong_exponent: args.real_where(|ns| ns >= 0.0, "an exponent >= 0")?,
                     transmissive: args.vec3()?,
-                    ior: args.real_where(|ior| ior > 0.0, "an index of refraction > 0")?,
+                    ior: args.real_where(|ior| ior >= 0.0, "an index of refraction >= 0")?,
                 };
+                if material.ior == 0.0 {
+                    // `ior 0` on an opaque material is common (plant-h.txt, 12 student files) and
+                    // harmless: no ray ever refracts through it. Store the handout's 1, which
+                    // means the same and keeps the model's "ior > 0". A transmissive one is wrong.
+                    if material.transmits() {
+                        return Err(args.reject(
+                            14,
+                            "an index of refraction > 0, since tr tg tb is not 0 0 0,",
+                        ));
+                    }
+                    material.ior = Material::default().ior;
+                }
                 self.material = scene.add_material(material);
             }
             Command::DirectionalLight => scene.lights.push(Light::Directional {

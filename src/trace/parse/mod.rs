@@ -128,3 +128,6 @@ pub fn parse_str(text: &str, name: &str, options: Options) -> Result<Parsed, Par
         syntax,
     })
 }
+
+#[cfg(test)]
+mod tests;
