@@ -5,13 +5,13 @@
 //! text ─ lexer (lines, words, positions) ─ syntax (detect, resolve words) ─ args ─ builder ─ Scene
 //! ```
 //!
-//! * [`lexer`]: CRLF/LF/CR endings in any mix, no final newline, `#` comments whole-line or after
+//! * `lexer`: CRLF/LF/CR endings in any mix, no final newline, `#` comments whole-line or after
 //!   the arguments, runs of blanks.
-//! * [`syntax`]: the 2017 words (`sphere 0 0 2 1`) or the colon words (`sphere: 0 0 2 1`, with
+//! * `syntax`: the 2017 words (`sphere 0 0 2 1`) or the colon words (`sphere: 0 0 2 1`, with
 //!   `camera_pos:`/`camera_fwd:`/`camera_up:`/`camera_fov_ha:`), decided per file.
-//! * [`args`]: each argument read with the handout's name for it, so errors say
-//!   `file:line:column: expected a number for r (argument 4 of `sphere x y z r`), found `abc``.
-//! * [`builder`]: the file's state (material, pools, camera parts) and the checks that need it.
+//! * `args`: each argument read with the handout's name for it, so an error reads
+//!   ``a.scn:3:14: expected a number for r (argument 4 of `sphere x y z r`), found `abc` ``.
+//! * `builder`: the file's state (material, pools, camera parts) and the checks that need it.
 //!
 //! Like the course's own parser, an unknown command (`vnormal_triangle` in the official
 //! bottle-nolabel.txt) is skipped with a warning, with a did-you-mean suggestion, and extra
