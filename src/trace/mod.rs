@@ -3,4 +3,8 @@
 //! The data path runs one way: a reader builds a [`scene::Scene`]; the renderer derives a plan of
 //! the effects the scene calls for, builds a BVH, traces, fills a film and quantises it.
 
+pub mod bvh;
+pub mod geom;
+pub mod light;
 pub mod scene;
+pub mod spawn;

@@ -1,0 +1,494 @@
+//! A bounding volume hierarchy over every primitive of a scene, built with the surface-area
+//! heuristic on binned centroids, flattened depth-first (a node's first child follows it), and
+//! traversed near child first.
+//!
+//! Two queries, as in pbrt-v4's `Intersect`/`IntersectP`: [`Bvh::closest_hit`] for camera,
+//! mirror and refracted rays, and [`Bvh::any_hit`] for shadow rays, which stops at the first
+//! blocker. Both count the work they do ([`TraversalCounts`]) for `--stats`.
+
+use glam::DVec3;
+
+use super::geom::SurfaceHit;
+use super::geom::bounds::Bounds;
+use super::geom::ray::TraceRay;
+use super::geom::sphere;
+use super::geom::triangle::TriangleGeom;
+use super::scene::{Scene, Sphere};
+
+/// A primitive, stored in BVH leaf order.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Primitive {
+    /// A sphere.
+    Sphere(Sphere),
+    /// A triangle.
+    Triangle(TriangleGeom),
+}
+
+impl Primitive {
+    fn bounds(&self) -> Bounds {
+        match self {
+            Primitive::Sphere(s) => Bounds {
+                min: s.center - DVec3::splat(s.radius),
+                max: s.center + DVec3::splat(s.radius),
+            },
+            Primitive::Triangle(t) => t.p.iter().fold(Bounds::EMPTY, |b, &p| b.with_point(p)),
+        }
+    }
+}
+
+/// Work done by traversals, summed per thread and reported by `--stats`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct TraversalCounts {
+    /// BVH nodes whose box was tested.
+    pub node_tests: u64,
+    /// Ray–primitive intersection tests.
+    pub primitive_tests: u64,
+}
+
+impl std::ops::AddAssign for TraversalCounts {
+    fn add_assign(&mut self, o: Self) {
+        self.node_tests += o.node_tests;
+        self.primitive_tests += o.primitive_tests;
+    }
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Node {
+    bounds: Bounds,
+    /// Leaf: index of the first primitive. Interior: index of the second child.
+    offset: u32,
+    /// Leaf: number of primitives (> 0). Interior: 0.
+    count: u16,
+    /// Interior: split axis.
+    axis: u8,
+}
+
+/// The hierarchy and the primitives in leaf order.
+#[derive(Debug, Clone)]
+pub struct Bvh {
+    nodes: Vec<Node>,
+    primitives: Vec<Primitive>,
+    skipped_degenerate: usize,
+}
+
+/// Bins per axis for the SAH sweep.
+const BINS: usize = 16;
+/// Most primitives a leaf may hold.
+const MAX_LEAF: usize = 4;
+/// Deepest level split by the SAH; below it, halving by order adds at most log2(n) < 32 levels,
+/// so the 64-entry traversal stack cannot overflow.
+const MAX_SAH_DEPTH: usize = 32;
+/// Cost of a node box test relative to a primitive test, in the SAH.
+const TRAVERSAL_COST: f64 = 0.5;
+
+struct BuildItem {
+    bounds: Bounds,
+    centroid: DVec3,
+    prim: Primitive,
+}
+
+impl Bvh {
+    /// Build over all spheres and triangles of `scene` (which must have passed
+    /// [`Scene::validate`]). Zero-area triangles are left out: no ray can hit them.
+    pub fn build(scene: &Scene) -> Bvh {
+        let mut items: Vec<BuildItem> = Vec::new();
+        let mut skipped_degenerate = 0;
+        for s in &scene.spheres {
+            items.push(BuildItem::new(Primitive::Sphere(*s)));
+        }
+        for t in &scene.triangles {
+            let geom = TriangleGeom {
+                p: t.vertices.map(|i| scene.vertices[i as usize]),
+                n: t.normals.map(|n| n.map(|i| scene.normals[i as usize])),
+                material: t.material,
+            };
+            if geom.is_degenerate() {
+                skipped_degenerate += 1;
+                continue;
+            }
+            items.push(BuildItem::new(Primitive::Triangle(geom)));
+        }
+        Bvh::from_items(items, skipped_degenerate)
+    }
+
+    /// Build over an explicit primitive list (tests, benchmarks).
+    pub fn from_primitives(prims: Vec<Primitive>) -> Bvh {
+        Bvh::from_items(prims.into_iter().map(BuildItem::new).collect(), 0)
+    }
+
+    fn from_items(mut items: Vec<BuildItem>, skipped_degenerate: usize) -> Bvh {
+        let mut nodes = Vec::with_capacity(2 * items.len().max(1));
+        if !items.is_empty() {
+            build_node(&mut items, 0, 0, &mut nodes);
+        }
+        Bvh {
+            nodes,
+            primitives: items.into_iter().map(|i| i.prim).collect(),
+            skipped_degenerate,
+        }
+    }
+
+    /// Number of primitives in the hierarchy.
+    pub fn primitive_count(&self) -> usize {
+        self.primitives.len()
+    }
+
+    /// Number of nodes.
+    pub fn node_count(&self) -> usize {
+        self.nodes.len()
+    }
+
+    /// Zero-area triangles left out at build time.
+    pub fn skipped_degenerate(&self) -> usize {
+        self.skipped_degenerate
+    }
+
+    /// The closest hit in `(0, t_max)`.
+    pub fn closest_hit(
+        &self,
+        ray: &TraceRay,
+        t_max: f64,
+        counts: &mut TraversalCounts,
+    ) -> Option<SurfaceHit> {
+        let mut best_t = t_max;
+        let mut best: Option<(usize, Option<[f64; 3]>)> = None;
+        self.traverse(ray, counts, |prim_index, prim| {
+            match prim {
+                Primitive::Sphere(s) => {
+                    if let Some(t) = sphere::intersect(s, ray.origin, ray.dir, best_t) {
+                        best_t = t;
+                        best = Some((prim_index, None));
+                    }
+                }
+                Primitive::Triangle(tri) => {
+                    if let Some(h) = tri.intersect(ray, best_t) {
+                        best_t = h.t;
+                        best = Some((prim_index, Some(h.b)));
+                    }
+                }
+            }
+            (false, best_t)
+        });
+        let (index, b) = best?;
+        Some(match (&self.primitives[index], b) {
+            (Primitive::Sphere(s), _) => sphere::complete(s, ray.origin, ray.dir, best_t),
+            (Primitive::Triangle(tri), Some(b)) => {
+                tri.complete(&super::geom::triangle::TriangleHit { t: best_t, b })
+            }
+            (Primitive::Triangle(_), None) => unreachable!("triangle hits carry barycentrics"),
+        })
+    }
+
+    /// Whether anything lies on the ray in `(0, t_max)`.
+    pub fn any_hit(&self, ray: &TraceRay, t_max: f64, counts: &mut TraversalCounts) -> bool {
+        let mut found = false;
+        self.traverse(ray, counts, |_, prim| {
+            found = match prim {
+                Primitive::Sphere(s) => sphere::intersect(s, ray.origin, ray.dir, t_max).is_some(),
+                Primitive::Triangle(tri) => tri.intersect(ray, t_max).is_some(),
+            };
+            (found, t_max)
+        });
+        found
+    }
+
+    /// Visit the leaves the ray reaches, near child first, calling `visit(index, primitive)` for
+    /// each primitive; `visit` returns (stop, the new distance limit for box tests).
+    #[inline]
+    fn traverse(
+        &self,
+        ray: &TraceRay,
+        counts: &mut TraversalCounts,
+        mut visit: impl FnMut(usize, &Primitive) -> (bool, f64),
+    ) {
+        if self.nodes.is_empty() {
+            return;
+        }
+        let negative = [ray.dir.x < 0.0, ray.dir.y < 0.0, ray.dir.z < 0.0];
+        let mut t_limit = f64::INFINITY;
+        let mut stack = [0u32; 2 * MAX_SAH_DEPTH];
+        let mut top = 0usize;
+        let mut current = 0usize;
+        loop {
+            let node = &self.nodes[current];
+            counts.node_tests += 1;
+            if node.bounds.hit(ray.origin, ray.inv_dir, t_limit).is_some() {
+                if node.count > 0 {
+                    let first = node.offset as usize;
+                    for i in first..first + node.count as usize {
+                        counts.primitive_tests += 1;
+                        let (stop, limit) = visit(i, &self.primitives[i]);
+                        if stop {
+                            return;
+                        }
+                        t_limit = limit;
+                    }
+                } else {
+                    // Near child first: the first child holds the lower half of the split axis.
+                    let (near, far) = if negative[node.axis as usize] {
+                        (node.offset as usize, current + 1)
+                    } else {
+                        (current + 1, node.offset as usize)
+                    };
+                    stack[top] = far as u32;
+                    top += 1;
+                    current = near;
+                    continue;
+                }
+            }
+            if top == 0 {
+                return;
+            }
+            top -= 1;
+            current = stack[top] as usize;
+        }
+    }
+}
+
+impl BuildItem {
+    fn new(prim: Primitive) -> BuildItem {
+        let bounds = prim.bounds();
+        BuildItem {
+            bounds,
+            centroid: bounds.centroid(),
+            prim,
+        }
+    }
+}
+
+/// Build the subtree over `items`, which sit at `base` in the whole primitive array and are
+/// reordered in place into leaf order, appending its nodes depth-first (its root first).
+fn build_node(items: &mut [BuildItem], base: usize, depth: usize, nodes: &mut Vec<Node>) {
+    let bounds = items.iter().fold(Bounds::EMPTY, |b, i| b.union(i.bounds));
+    let index = nodes.len();
+    nodes.push(Node {
+        bounds,
+        offset: base as u32,
+        count: items.len() as u16,
+        axis: 0,
+    });
+    if items.len() <= 1 {
+        return;
+    }
+    // Past MAX_SAH_DEPTH, halve by order: the depth stays below the traversal stack's size.
+    let split = if depth < MAX_SAH_DEPTH {
+        sah_split(items, &bounds)
+    } else {
+        None
+    };
+    let Some((axis, mid)) = split else {
+        if items.len() <= MAX_LEAF {
+            return;
+        }
+        // No useful split (coincident centroids): halve by order to keep leaves small.
+        let mid = items.len() / 2;
+        finish_interior(items, base, depth, nodes, index, (0, mid));
+        return;
+    };
+    finish_interior(items, base, depth, nodes, index, (axis, mid));
+}
+
+/// Turn node `index` into an interior node split at `mid` and build both children.
+fn finish_interior(
+    items: &mut [BuildItem],
+    base: usize,
+    depth: usize,
+    nodes: &mut Vec<Node>,
+    index: usize,
+    (axis, mid): (usize, usize),
+) {
+    nodes[index].count = 0;
+    nodes[index].axis = axis as u8;
+    let (left, right) = items.split_at_mut(mid);
+    build_node(left, base, depth + 1, nodes);
+    nodes[index].offset = nodes.len() as u32;
+    build_node(right, base + mid, depth + 1, nodes);
+}
+
+/// Choose (axis, split index) by the binned SAH, partitioning `items` in place; `None` when a
+/// leaf is cheaper or the centroids do not spread.
+fn sah_split(items: &mut [BuildItem], bounds: &Bounds) -> Option<(usize, usize)> {
+    let cb = items
+        .iter()
+        .fold(Bounds::EMPTY, |b, i| b.with_point(i.centroid));
+    let extent = cb.max - cb.min;
+    let axis = if extent.x >= extent.y && extent.x >= extent.z {
+        0
+    } else if extent.y >= extent.z {
+        1
+    } else {
+        2
+    };
+    if extent[axis] <= 0.0 {
+        return None;
+    }
+    let bin_of = |c: DVec3| {
+        let f = (c[axis] - cb.min[axis]) / extent[axis];
+        ((f * BINS as f64) as usize).min(BINS - 1)
+    };
+    let mut bin_bounds = [Bounds::EMPTY; BINS];
+    let mut bin_counts = [0usize; BINS];
+    for it in items.iter() {
+        let b = bin_of(it.centroid);
+        bin_bounds[b] = bin_bounds[b].union(it.bounds);
+        bin_counts[b] += 1;
+    }
+    // Sweep: cost of splitting after bin k.
+    let mut right_area = [0.0; BINS];
+    let mut right_count = [0usize; BINS];
+    let (mut acc_b, mut acc_n) = (Bounds::EMPTY, 0);
+    for k in (1..BINS).rev() {
+        acc_b = acc_b.union(bin_bounds[k]);
+        acc_n += bin_counts[k];
+        right_area[k] = acc_b.area();
+        right_count[k] = acc_n;
+    }
+    let (mut best_cost, mut best_k) = (f64::INFINITY, 0);
+    let (mut left_b, mut left_n) = (Bounds::EMPTY, 0);
+    for k in 1..BINS {
+        left_b = left_b.union(bin_bounds[k - 1]);
+        left_n += bin_counts[k - 1];
+        if left_n == 0 || right_count[k] == 0 {
+            continue;
+        }
+        let cost = left_b.area() * left_n as f64 + right_area[k] * right_count[k] as f64;
+        if cost < best_cost {
+            best_cost = cost;
+            best_k = k;
+        }
+    }
+    let area = bounds.area();
+    let leaf_cost = items.len() as f64;
+    let split_cost = if area > 0.0 {
+        TRAVERSAL_COST + best_cost / area
+    } else {
+        f64::INFINITY
+    };
+    if best_k == 0 || (items.len() <= MAX_LEAF && split_cost >= leaf_cost) {
+        return None;
+    }
+    // Partition: bins below best_k first.
+    let mut mid = 0;
+    for i in 0..items.len() {
+        if bin_of(items[i].centroid) < best_k {
+            items.swap(i, mid);
+            mid += 1;
+        }
+    }
+    Some((axis, mid))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::trace::geom::triangle::TriangleGeom;
+
+    /// A seeded xorshift so the test needs no RNG state beyond a u64.
+    fn rng(seed: &mut u64) -> f64 {
+        *seed ^= *seed << 13;
+        *seed ^= *seed >> 7;
+        *seed ^= *seed << 17;
+        (*seed >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    fn random_scene(seed: &mut u64, n: usize) -> Vec<Primitive> {
+        let mut v = Vec::new();
+        for k in 0..n {
+            let c = DVec3::new(rng(seed), rng(seed), rng(seed)) * 20.0 - 10.0;
+            if k % 3 == 0 {
+                v.push(Primitive::Sphere(Sphere {
+                    center: c,
+                    radius: 0.2 + rng(seed),
+                    material: k as u32,
+                }));
+            } else {
+                let mut d = || DVec3::new(rng(seed), rng(seed), rng(seed)) * 2.0 - 1.0;
+                let p = [c, c + d(), c + d()];
+                v.push(Primitive::Triangle(TriangleGeom {
+                    p,
+                    n: None,
+                    material: k as u32,
+                }));
+            }
+        }
+        v
+    }
+
+    fn brute_force(prims: &[Primitive], ray: &TraceRay) -> Option<(f64, u32)> {
+        let mut best: Option<(f64, u32)> = None;
+        for p in prims {
+            let limit = best.map_or(f64::INFINITY, |b| b.0);
+            let hit = match p {
+                Primitive::Sphere(s) => {
+                    sphere::intersect(s, ray.origin, ray.dir, limit).map(|t| (t, s.material))
+                }
+                Primitive::Triangle(t) => t.intersect(ray, limit).map(|h| (h.t, t.material)),
+            };
+            if hit.is_some() {
+                best = hit;
+            }
+        }
+        best
+    }
+
+    #[test]
+    fn closest_hit_equals_brute_force() {
+        let mut seed = 0x9e37_79b9_7f4a_7c15;
+        let prims = random_scene(&mut seed, 600);
+        let bvh = Bvh::from_primitives(prims.clone());
+        assert_eq!(bvh.primitive_count(), 600);
+        let mut counts = TraversalCounts::default();
+        let mut hits = 0;
+        for _ in 0..3000 {
+            let o = DVec3::new(rng(&mut seed), rng(&mut seed), rng(&mut seed)) * 30.0 - 15.0;
+            let d = (DVec3::new(rng(&mut seed), rng(&mut seed), rng(&mut seed)) - 0.5).normalize();
+            let ray = TraceRay::new(o, d);
+            let want = brute_force(&prims, &ray);
+            let got = bvh
+                .closest_hit(&ray, f64::INFINITY, &mut counts)
+                .map(|h| (h.t, h.material));
+            assert_eq!(got, want);
+            assert_eq!(
+                bvh.any_hit(&ray, f64::INFINITY, &mut counts),
+                want.is_some()
+            );
+            hits += want.is_some() as usize;
+        }
+        assert!(hits > 500, "the test must exercise hits: {hits}");
+        // The hierarchy must prune: far fewer primitive tests than brute force's 600 per ray.
+        assert!(counts.primitive_tests < 3000 * 2 * 600 / 10, "{counts:?}");
+    }
+
+    #[test]
+    fn axis_parallel_rays_and_empty_scene() {
+        let bvh = Bvh::from_primitives(Vec::new());
+        let mut c = TraversalCounts::default();
+        let ray = TraceRay::new(DVec3::ZERO, DVec3::Z);
+        assert!(bvh.closest_hit(&ray, f64::INFINITY, &mut c).is_none());
+        // A flat grid of triangles in z = 1 hit by rays along the axes exactly through vertices.
+        let mut prims = Vec::new();
+        for i in 0..10 {
+            for j in 0..10 {
+                let p = |a: i32, b: i32| DVec3::new((i + a) as f64, (j + b) as f64, 1.0);
+                prims.push(Primitive::Triangle(TriangleGeom {
+                    p: [p(0, 0), p(1, 0), p(1, 1)],
+                    n: None,
+                    material: 0,
+                }));
+                prims.push(Primitive::Triangle(TriangleGeom {
+                    p: [p(0, 0), p(1, 1), p(0, 1)],
+                    n: None,
+                    material: 0,
+                }));
+            }
+        }
+        let bvh = Bvh::from_primitives(prims);
+        for i in 1..10 {
+            for j in 1..10 {
+                let ray = TraceRay::new(DVec3::new(i as f64, j as f64, 0.0), DVec3::Z);
+                let hit = bvh.closest_hit(&ray, f64::INFINITY, &mut c).unwrap();
+                assert_eq!(hit.t, 1.0);
+            }
+        }
+    }
+}

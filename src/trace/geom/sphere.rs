@@ -1,0 +1,143 @@
+//! Ray–sphere intersection with the numerically stable quadratic of Haines, Günther and
+//! Akenine-Möller ("Precision Improvements for Ray/Sphere Intersection", *Ray Tracing Gems* ch. 7):
+//! the discriminant from the perpendicular distance of the centre to the ray, the near root as
+//! c/q, so neither a small sphere far away nor a large sphere close by loses its digits.
+
+use glam::DVec3;
+
+use super::SurfaceHit;
+use crate::trace::scene::Sphere;
+use crate::trace::spawn::{SurfacePoint, gamma};
+
+/// The smallest t in `(0, t_max)` at which `origin + t·dir` (unit `dir`) meets the sphere.
+#[inline]
+pub fn intersect(sphere: &Sphere, origin: DVec3, dir: DVec3, t_max: f64) -> Option<f64> {
+    let r = sphere.radius;
+    let f = origin - sphere.center;
+    let b = -f.dot(dir);
+    // Perpendicular offset of the centre from the ray's line, and the discriminant as a product.
+    let l = (f + b * dir).length();
+    let disc = (r - l) * (r + l);
+    if disc < 0.0 {
+        return None;
+    }
+    let fl = f.length();
+    let c = (fl - r) * (fl + r);
+    let q = b + disc.sqrt().copysign(b);
+    if q == 0.0 {
+        // b = 0 and a tangent line: the ray starts at the touching point.
+        return None;
+    }
+    let (t0, t1) = {
+        let (a, b) = (c / q, q);
+        if a <= b { (a, b) } else { (b, a) }
+    };
+    if t0 > 0.0 && t0 < t_max {
+        Some(t0)
+    } else if t1 > 0.0 && t1 < t_max {
+        Some(t1)
+    } else {
+        None
+    }
+}
+
+/// Complete the hit at `t`: the point re-projected onto the sphere (pbrt-v4 `Sphere`, so the
+/// error bound does not grow with t), its bound, and the outward normal.
+pub fn complete(sphere: &Sphere, origin: DVec3, dir: DVec3, t: f64) -> SurfaceHit {
+    let raw = origin + t * dir - sphere.center;
+    let local = raw * (sphere.radius / raw.length());
+    let p = sphere.center + local;
+    let error = gamma(5) * (local.abs() + sphere.center.abs());
+    let normal = local / sphere.radius;
+    SurfaceHit {
+        t,
+        surface: SurfacePoint { p, error, normal },
+        shading_normal: normal,
+        material: sphere.material,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn unit_at(center: DVec3, radius: f64) -> Sphere {
+        Sphere {
+            center,
+            radius,
+            material: 0,
+        }
+    }
+
+    #[test]
+    fn hand_computed_hits() {
+        // Sphere r=1 at (0,0,5); ray from the origin along +z: hits at 4 and 6.
+        let s = unit_at(DVec3::new(0.0, 0.0, 5.0), 1.0);
+        assert_eq!(
+            intersect(&s, DVec3::ZERO, DVec3::Z, f64::INFINITY),
+            Some(4.0)
+        );
+        assert_eq!(intersect(&s, DVec3::ZERO, DVec3::Z, 3.9), None);
+        // From inside (the centre): the exit at distance 1.
+        assert_eq!(intersect(&s, s.center, DVec3::Z, f64::INFINITY), Some(1.0));
+        // Off-axis by 0.6: half chord 0.8, so t = 5 − 0.8 = 4.2.
+        let t = intersect(&s, DVec3::new(0.6, 0.0, 0.0), DVec3::Z, f64::INFINITY).unwrap();
+        assert!((t - 4.2).abs() < 1e-15, "{t}");
+        // Behind the ray: no hit.
+        assert_eq!(intersect(&s, DVec3::ZERO, -DVec3::Z, f64::INFINITY), None);
+        // Off by 1.0000001: miss.
+        assert_eq!(
+            intersect(
+                &s,
+                DVec3::new(1.000_000_1, 0.0, 0.0),
+                DVec3::Z,
+                f64::INFINITY
+            ),
+            None
+        );
+    }
+
+    #[test]
+    fn small_sphere_far_away_keeps_its_digits() {
+        // r = 1 at distance 1e7: rays 0.999 and 1.001 radii off-centre hit and miss; the hit
+        // distance is 1e7 − √(1 − 0.999²) = 1e7 − 0.044710177…
+        let s = unit_at(DVec3::new(0.0, 0.0, 1e7), 1.0);
+        let hit = intersect(&s, DVec3::new(0.999, 0.0, 0.0), DVec3::Z, f64::INFINITY).unwrap();
+        let exact = 1e7 - (1.0f64 - 0.999 * 0.999).sqrt();
+        assert!(((hit - exact) / exact).abs() < 1e-12, "{hit} vs {exact}");
+        assert_eq!(
+            intersect(&s, DVec3::new(1.001, 0.0, 0.0), DVec3::Z, f64::INFINITY),
+            None
+        );
+    }
+
+    #[test]
+    fn spawned_rays_do_not_rehit_their_sphere() {
+        // Leave the surface outward (must miss) and inward (must hit the far side) from many
+        // points, at scales 1e-4 .. 1e4.
+        for scale in [1e-4, 1.0, 1e4] {
+            let s = unit_at(DVec3::new(3.0, -2.0, 7.0) * scale, scale);
+            for k in 0..200 {
+                let a = k as f64 * 0.731;
+                let b = k as f64 * 0.377;
+                let dir_in = -DVec3::new(a.cos() * b.sin(), a.sin() * b.sin(), b.cos());
+                let origin = s.center - dir_in * 10.0 * scale;
+                let t = intersect(&s, origin, dir_in, f64::INFINITY).unwrap();
+                let hit = complete(&s, origin, dir_in, t);
+                let out = hit.surface.normal;
+                let o_out = hit.surface.offset_origin(out);
+                assert_eq!(intersect(&s, o_out, out, f64::INFINITY), None);
+                let o_in = hit.surface.offset_origin(-out);
+                let t_in = intersect(&s, o_in, -out, f64::INFINITY).unwrap();
+                assert!((t_in - 2.0 * scale).abs() < 1e-9 * scale, "{t_in}");
+            }
+        }
+    }
+
+    #[test]
+    fn tangent_ray_is_consistent() {
+        let s = unit_at(DVec3::new(0.0, 0.0, 5.0), 1.0);
+        let t = intersect(&s, DVec3::new(1.0, 0.0, 0.0), DVec3::Z, f64::INFINITY);
+        assert!(t.is_none_or(|t| (t - 5.0).abs() < 1e-7));
+    }
+}

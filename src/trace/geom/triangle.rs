@@ -1,0 +1,235 @@
+//! Watertight ray–triangle intersection (Woop, Benthin and Wald, "Watertight Ray/Triangle
+//! Intersection", JCGT 2013, as in pbrt-v4 `IntersectTriangle`): the vertices are moved into a
+//! frame where the ray is the +z axis, and the edge functions of a shared edge are computed from
+//! the same two transformed vertices, so a ray through an edge or a vertex of a mesh hits at
+//! least one of the triangles sharing it and never falls through. The hit distance is accepted
+//! only beyond a conservative bound on its rounding error, so a ray leaving a triangle cannot
+//! re-hit it.
+
+use glam::DVec3;
+
+use super::SurfaceHit;
+use super::ray::TraceRay;
+use crate::trace::scene::MaterialId;
+use crate::trace::spawn::{SurfacePoint, gamma};
+
+/// A triangle ready to render: its vertices, optional per-vertex normals and material.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TriangleGeom {
+    /// The three vertices.
+    pub p: [DVec3; 3],
+    /// Per-vertex normals (`normal_triangle`), paired with the vertices.
+    pub n: Option<[DVec3; 3]>,
+    /// Material.
+    pub material: MaterialId,
+}
+
+/// Barycentric coordinates and distance of a triangle hit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TriangleHit {
+    /// Distance along the ray.
+    pub t: f64,
+    /// Barycentric weights of p0, p1, p2.
+    pub b: [f64; 3],
+}
+
+impl TriangleGeom {
+    /// Whether the triangle has zero area (skipped: it can be hit by no ray).
+    pub fn is_degenerate(&self) -> bool {
+        (self.p[1] - self.p[0])
+            .cross(self.p[2] - self.p[0])
+            .length_squared()
+            == 0.0
+    }
+
+    /// The hit in `(0, t_max)`, if any.
+    #[inline]
+    pub fn intersect(&self, ray: &TraceRay, t_max: f64) -> Option<TriangleHit> {
+        let [kx, ky, kz] = ray.k;
+        let s = ray.shear;
+        let mut q = [DVec3::ZERO; 3];
+        for (qi, pi) in q.iter_mut().zip(self.p) {
+            let v = pi - ray.origin;
+            let (x, y, z) = (v[kx], v[ky], v[kz]);
+            *qi = DVec3::new(x + s.x * z, y + s.y * z, z);
+        }
+        let e0 = q[1].x * q[2].y - q[1].y * q[2].x;
+        let e1 = q[2].x * q[0].y - q[2].y * q[0].x;
+        let e2 = q[0].x * q[1].y - q[0].y * q[1].x;
+        if (e0 < 0.0 || e1 < 0.0 || e2 < 0.0) && (e0 > 0.0 || e1 > 0.0 || e2 > 0.0) {
+            return None;
+        }
+        let det = e0 + e1 + e2;
+        if det == 0.0 {
+            return None;
+        }
+        let z = [q[0].z * s.z, q[1].z * s.z, q[2].z * s.z];
+        let t_scaled = e0 * z[0] + e1 * z[1] + e2 * z[2];
+        if det < 0.0 && (t_scaled >= 0.0 || t_scaled < t_max * det) {
+            return None;
+        }
+        if det > 0.0 && (t_scaled <= 0.0 || t_scaled > t_max * det) {
+            return None;
+        }
+        let inv_det = 1.0 / det;
+        let t = t_scaled * inv_det;
+        // Reject t not provably positive (pbrt-v4's bound on the error of t).
+        let max_zt = z[0].abs().max(z[1].abs()).max(z[2].abs());
+        let max_xt = q[0].x.abs().max(q[1].x.abs()).max(q[2].x.abs());
+        let max_yt = q[0].y.abs().max(q[1].y.abs()).max(q[2].y.abs());
+        let delta_z = gamma(3) * max_zt;
+        let delta_x = gamma(5) * (max_xt + max_zt);
+        let delta_y = gamma(5) * (max_yt + max_zt);
+        let delta_e = 2.0 * (gamma(2) * max_xt * max_yt + delta_y * max_xt + delta_x * max_yt);
+        let max_e = e0.abs().max(e1.abs()).max(e2.abs());
+        let delta_t =
+            3.0 * (gamma(3) * max_e * max_zt + delta_e * max_zt + delta_z * max_e) * inv_det.abs();
+        if t <= delta_t || t >= t_max {
+            return None;
+        }
+        Some(TriangleHit {
+            t,
+            b: [e0 * inv_det, e1 * inv_det, e2 * inv_det],
+        })
+    }
+
+    /// Complete a hit: point and error bound from the barycentrics (pbrt-v4: γ(7)·Σ|bᵢpᵢ|), the
+    /// geometric normal by the winding (flipped toward the interpolated normals for a
+    /// `normal_triangle`), and the shading normal.
+    pub fn complete(&self, hit: &TriangleHit) -> SurfaceHit {
+        let [b0, b1, b2] = hit.b;
+        let [p0, p1, p2] = self.p;
+        let p = b0 * p0 + b1 * p1 + b2 * p2;
+        let error = gamma(7) * ((b0 * p0).abs() + (b1 * p1).abs() + (b2 * p2).abs());
+        let mut normal = (p1 - p0).cross(p2 - p0).normalize();
+        let mut shading = normal;
+        if let Some([n0, n1, n2]) = self.n {
+            let ns = b0 * n0 + b1 * n1 + b2 * n2;
+            if ns.length_squared() > 0.0 {
+                shading = ns.normalize();
+                if normal.dot(shading) < 0.0 {
+                    normal = -normal;
+                }
+            }
+        }
+        SurfaceHit {
+            t: hit.t,
+            surface: SurfacePoint { p, error, normal },
+            shading_normal: shading,
+            material: self.material,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tri(p0: [f64; 3], p1: [f64; 3], p2: [f64; 3]) -> TriangleGeom {
+        TriangleGeom {
+            p: [p0.into(), p1.into(), p2.into()],
+            n: None,
+            material: 0,
+        }
+    }
+
+    #[test]
+    fn hand_computed_hit() {
+        // The course triangle.scn's shape: (−1,−1,2), (1,0,2), (0,1,2); ray from the origin
+        // toward (0.2, 0.1, 2).
+        let t = tri([-1.0, -1.0, 2.0], [1.0, 0.0, 2.0], [0.0, 1.0, 2.0]);
+        let dir = DVec3::new(0.2, 0.1, 2.0).normalize();
+        let ray = TraceRay::new(DVec3::ZERO, dir);
+        let hit = t.intersect(&ray, f64::INFINITY).unwrap();
+        // Distance to (0.2, 0.1, 2) is √(0.04 + 0.01 + 4) = √4.05.
+        assert!((hit.t - 4.05f64.sqrt()).abs() < 1e-14);
+        // Barycentrics solve b0·p0 + b1·p1 + b2·p2 = (0.2, 0.1): b0 = 0.7/3, b1 = 1.3/3, b2 = 1/3.
+        let want = [0.7 / 3.0, 1.3 / 3.0, 1.0 / 3.0];
+        for (got, want) in hit.b.iter().zip(want) {
+            assert!((got - want).abs() < 1e-14, "{:?}", hit.b);
+        }
+        let s = t.complete(&hit);
+        assert!((s.surface.p - DVec3::new(0.2, 0.1, 2.0)).length() < 1e-14);
+        // Counter-clockwise seen from the origin side: (p1−p0)×(p2−p0) = (2,1,0)×(1,2,0) = +z.
+        assert_eq!(s.surface.normal, DVec3::Z);
+        // Both sides hit (two-sided); outside misses; t_max cuts.
+        let back = TraceRay::new(DVec3::new(0.2, 0.1, 4.0), -DVec3::Z);
+        assert_eq!(t.intersect(&back, f64::INFINITY).map(|h| h.t), Some(2.0));
+        let miss = TraceRay::new(DVec3::ZERO, DVec3::new(0.0, -0.9, 1.0).normalize());
+        assert_eq!(t.intersect(&miss, f64::INFINITY), None);
+        assert_eq!(t.intersect(&ray, 2.0), None);
+    }
+
+    #[test]
+    fn shared_edges_and_vertices_never_leak() {
+        // A fan of 8 triangles around (0,0,1); rays aimed exactly at the shared edges and at the
+        // shared centre vertex must hit at least one triangle.
+        let c = [0.0, 0.0, 1.0];
+        let ring: Vec<[f64; 3]> = (0..8)
+            .map(|k| {
+                let a = k as f64 * std::f64::consts::TAU / 8.0 + 0.1;
+                [a.cos() * 3.0, a.sin() * 3.0, 1.0 + 0.3 * a.sin()]
+            })
+            .collect();
+        let fan: Vec<TriangleGeom> = (0..8).map(|k| tri(c, ring[k], ring[(k + 1) % 8])).collect();
+        let origin = DVec3::new(0.013, -0.021, -2.0);
+        let mut targets = vec![DVec3::from(c)];
+        for r in &ring {
+            for f in [0.1, 0.37, 0.5, 0.81] {
+                targets.push(DVec3::from(c).lerp(DVec3::from(*r), f));
+            }
+        }
+        for target in targets {
+            let ray = TraceRay::new(origin, (target - origin).normalize());
+            let hits = fan
+                .iter()
+                .filter(|t| t.intersect(&ray, f64::INFINITY).is_some())
+                .count();
+            assert!(hits >= 1, "ray toward {target} fell through");
+        }
+    }
+
+    #[test]
+    fn spawned_rays_do_not_rehit_their_triangle() {
+        for scale in [1e-4, 1.0, 1e4] {
+            let t = tri([-1.0, -1.0, 2.0], [1.0, 0.0, 2.3], [0.0, 1.0, 1.7]);
+            let t = TriangleGeom {
+                p: t.p.map(|p| p * scale + DVec3::new(5.0, 3.0, 0.0) * scale),
+                ..t
+            };
+            for k in 0..100 {
+                let a = k as f64 * 0.1;
+                let aim = t.p[0] * 0.3 + t.p[1] * (0.35 - a * 0.002) + t.p[2] * (0.35 + a * 0.002);
+                let origin = DVec3::new(a.sin(), a.cos(), -3.0) * scale;
+                let ray = TraceRay::new(origin, (aim - origin).normalize());
+                let hit = t.complete(&t.intersect(&ray, f64::INFINITY).unwrap());
+                for w in [hit.surface.normal, -hit.surface.normal, ray.dir, -ray.dir] {
+                    let o = hit.surface.offset_origin(w);
+                    assert!(t.intersect(&TraceRay::new(o, w), f64::INFINITY).is_none());
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn normal_triangle_interpolates_and_orients() {
+        let mut t = tri([0.0, 0.0, 1.0], [1.0, 0.0, 1.0], [0.0, 1.0, 1.0]);
+        // Winding gives +z; the normals point toward −z, tilted: the geometric normal follows them.
+        t.n = Some([
+            DVec3::new(0.0, 0.0, -1.0),
+            DVec3::new(0.6, 0.0, -0.8),
+            DVec3::new(0.0, 0.6, -0.8),
+        ]);
+        let ray = TraceRay::new(DVec3::new(0.25, 0.25, 0.0), DVec3::Z);
+        let hit = t.complete(&t.intersect(&ray, f64::INFINITY).unwrap());
+        assert_eq!(hit.surface.normal, -DVec3::Z);
+        let want = DVec3::new(0.15, 0.15, -0.9).normalize();
+        assert!((hit.shading_normal - want).length() < 1e-15);
+    }
+
+    #[test]
+    fn degenerate_triangles_are_detected() {
+        assert!(tri([0.0; 3], [1.0, 1.0, 1.0], [2.0, 2.0, 2.0]).is_degenerate());
+        assert!(!tri([0.0; 3], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]).is_degenerate());
+    }
+}
