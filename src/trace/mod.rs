@@ -4,7 +4,12 @@
 //! the effects the scene calls for, builds a BVH, traces, fills a film and quantises it.
 
 pub mod bvh;
+pub mod film;
 pub mod geom;
+pub mod integrator;
 pub mod light;
+pub mod plan;
+pub mod render;
 pub mod scene;
 pub mod spawn;
+pub mod stats;

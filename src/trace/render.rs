@@ -1,0 +1,182 @@
+//! Rendering: the whole data path from a validated scene to a film, with counts and timings.
+//!
+//! scene → [`Plan`] → [`Bvh`] → camera → tiles of 16×16 pixels traced in parallel (rayon, on a
+//! pool of `threads` when given) → [`Film`]. Each pixel is one ray through its centre; tiles are
+//! independent and counted separately, so the image and the counts are the same for any thread
+//! count.
+
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::{Duration, Instant};
+
+use rayon::prelude::*;
+
+use super::bvh::Bvh;
+use super::film::Film;
+use super::integrator::Integrator;
+use super::plan::Plan;
+use super::scene::{Scene, SceneError};
+use super::stats::RayCounts;
+use crate::project::{Camera, CameraError};
+
+/// Edge of a square tile, in pixels.
+const TILE: u32 = 16;
+
+/// Why a scene cannot be rendered.
+#[derive(Debug, thiserror::Error)]
+pub enum RenderError {
+    /// The scene is inconsistent.
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    /// The camera cannot be built.
+    #[error("camera: {0}")]
+    Camera(#[from] CameraError),
+    /// The thread pool could not start.
+    #[error("cannot start {threads} render threads: {message}")]
+    Threads {
+        /// Threads asked for.
+        threads: usize,
+        /// The pool's error.
+        message: String,
+    },
+}
+
+/// How to render.
+#[derive(Default)]
+pub struct RenderOptions<'a> {
+    /// Worker threads; `None` uses rayon's global pool (all cores).
+    pub threads: Option<usize>,
+    /// Called from worker threads with (pixels done, pixels total) after each tile.
+    pub progress: Option<&'a (dyn Fn(u64, u64) + Sync)>,
+}
+
+impl std::fmt::Debug for RenderOptions<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("RenderOptions")
+            .field("threads", &self.threads)
+            .field("progress", &self.progress.is_some())
+            .finish()
+    }
+}
+
+/// Time spent per phase.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Timings {
+    /// Deriving the plan.
+    pub plan: Duration,
+    /// Building the BVH.
+    pub bvh: Duration,
+    /// Tracing all tiles.
+    pub trace: Duration,
+}
+
+/// A finished render.
+#[derive(Debug, Clone)]
+pub struct Rendered {
+    /// The linear image.
+    pub film: Film,
+    /// Rays by kind and BVH work.
+    pub counts: RayCounts,
+    /// Phase times.
+    pub timings: Timings,
+    /// The plan that was followed.
+    pub plan: Plan,
+    /// BVH size: (nodes, primitives, zero-area triangles left out).
+    pub bvh_size: (usize, usize, usize),
+}
+
+/// Render `scene`.
+pub fn render(scene: &Scene, opts: &RenderOptions<'_>) -> Result<Rendered, RenderError> {
+    scene.validate()?;
+    let start = Instant::now();
+    let plan = Plan::new(scene);
+    let plan_time = start.elapsed();
+    let start = Instant::now();
+    let bvh = Bvh::build(scene);
+    let bvh_time = start.elapsed();
+    let (w, h) = (scene.film.width, scene.film.height);
+    let c = &scene.camera;
+    let camera = Camera::course(c.eye, c.view_dir, c.up, c.half_angle_deg, w, h)?;
+    let start = Instant::now();
+    let integrator = Integrator {
+        plan: &plan,
+        bvh: &bvh,
+    };
+    let trace = || trace_tiles(&integrator, &camera, w, h, opts.progress);
+    let (pixels, counts) = match opts.threads {
+        None => trace(),
+        Some(threads) => rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .map_err(|e| RenderError::Threads {
+                threads,
+                message: e.to_string(),
+            })?
+            .install(trace),
+    };
+    let trace_time = start.elapsed();
+    Ok(Rendered {
+        film: Film::from_pixels(w, h, pixels),
+        counts,
+        timings: Timings {
+            plan: plan_time,
+            bvh: bvh_time,
+            trace: trace_time,
+        },
+        bvh_size: (
+            bvh.node_count(),
+            bvh.primitive_count(),
+            bvh.skipped_degenerate(),
+        ),
+        plan,
+    })
+}
+
+/// Trace every tile in parallel and assemble the pixels in row-major order.
+fn trace_tiles(
+    integrator: &Integrator<'_>,
+    camera: &Camera,
+    w: u32,
+    h: u32,
+    progress: Option<&(dyn Fn(u64, u64) + Sync)>,
+) -> (Vec<[f32; 3]>, RayCounts) {
+    let tiles_x = w.div_ceil(TILE);
+    let tiles_y = h.div_ceil(TILE);
+    let total = w as u64 * h as u64;
+    let done = AtomicU64::new(0);
+    let tiles: Vec<(u32, u32, Vec<[f32; 3]>, RayCounts)> = (0..tiles_x * tiles_y)
+        .into_par_iter()
+        .map(|k| {
+            let (tx, ty) = (k % tiles_x * TILE, k / tiles_x * TILE);
+            let (tw, th) = (TILE.min(w - tx), TILE.min(h - ty));
+            let mut counts = RayCounts::default();
+            let mut out = Vec::with_capacity((tw * th) as usize);
+            for y in ty..ty + th {
+                for x in tx..tx + tw {
+                    let ray = camera.ray(x as f64 + 0.5, y as f64 + 0.5);
+                    let c = integrator.primary(ray.origin, ray.dir, &mut counts);
+                    out.push([c.x as f32, c.y as f32, c.z as f32]);
+                }
+            }
+            if let Some(report) = progress {
+                let now = done.fetch_add((tw * th) as u64, Ordering::Relaxed) + (tw * th) as u64;
+                report(now, total);
+            }
+            (tx, ty, out, counts)
+        })
+        .collect();
+    let mut pixels = vec![[0.0f32; 3]; total as usize];
+    let mut counts = RayCounts::default();
+    for (tx, ty, out, c) in tiles {
+        counts += c;
+        let tw = TILE.min(w - tx) as usize;
+        for (row, chunk) in out.chunks(tw).enumerate() {
+            let start = (ty as usize + row) * w as usize + tx as usize;
+            pixels[start..start + tw].copy_from_slice(chunk);
+        }
+    }
+    (pixels, counts)
+}
+
+#[cfg(test)]
+#[path = "render_tests.rs"]
+mod tests;

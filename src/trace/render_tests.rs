@@ -1,0 +1,265 @@
+//! Exact ray counts and hand-computed pixels on small scenes built in code.
+
+use glam::DVec3;
+
+use super::*;
+use crate::trace::scene::{CameraSpec, FilmSize, Light, Material, Rgb, Sphere};
+
+const W: u32 = 40;
+const H: u32 = 30;
+
+fn scene() -> Scene {
+    Scene {
+        film: FilmSize {
+            width: W,
+            height: H,
+        },
+        camera: CameraSpec {
+            half_angle_deg: 30.0,
+            ..CameraSpec::default()
+        },
+        ..Scene::default()
+    }
+}
+
+fn run(scene: &Scene) -> Rendered {
+    render(scene, &RenderOptions::default()).unwrap()
+}
+
+/// The camera's ray direction through pixel (i, j), from the format's formula (§4), for the
+/// default camera (f = +z, right = +x, up = +y).
+fn course_dir(i: u32, j: u32, half_angle_deg: f64) -> DVec3 {
+    let tan = half_angle_deg.to_radians().tan();
+    let sx = ((i as f64 + 0.5) - W as f64 / 2.0) / (H as f64 / 2.0) * tan;
+    let sy = (H as f64 / 2.0 - (j as f64 + 0.5)) / (H as f64 / 2.0) * tan;
+    DVec3::new(sx, sy, 1.0).normalize()
+}
+
+/// Pixels whose centre ray from the origin hits the sphere (centre c, radius r).
+fn pixels_hitting(c: DVec3, r: f64) -> u64 {
+    let mut n = 0;
+    for j in 0..H {
+        for i in 0..W {
+            let d = course_dir(i, j, 30.0);
+            let along = c.dot(d);
+            n += (along > 0.0 && (c - along * d).length() < r) as u64;
+        }
+    }
+    n
+}
+
+/// Counts as (primary, shadow, reflection, refraction).
+fn kinds(r: &Rendered) -> (u64, u64, u64, u64) {
+    let c = r.counts;
+    (c.primary, c.shadow, c.reflection, c.refraction)
+}
+
+fn enclosing_sphere(scene: &mut Scene, material: Material) {
+    let m = scene.add_material(material);
+    scene.spheres.push(Sphere {
+        center: DVec3::ZERO,
+        radius: 10.0,
+        material: m,
+    });
+}
+
+#[test]
+fn no_lights_no_shadow_rays() {
+    let mut s = scene();
+    s.spheres.push(Sphere {
+        center: DVec3::new(0.0, 0.0, 5.0),
+        radius: 1.5,
+        material: 0,
+    });
+    s.ambient = Rgb::splat(0.1);
+    s.materials[0].ambient = Rgb::ONE;
+    s.background = Rgb::splat(0.5);
+    let r = run(&s);
+    assert_eq!(kinds(&r), (1200, 0, 0, 0));
+    let img = r.film.to_rgb8();
+    // Ambient 0.1 → 25 on the sphere (centre pixel), background 0.5 → 127 in the corner.
+    assert_eq!(img.get_pixel(20, 15).0, [25, 25, 25]);
+    assert_eq!(img.get_pixel(0, 0).0, [127, 127, 127]);
+    let sphere_pixels = img.pixels().filter(|p| p.0[0] == 25).count() as u64;
+    assert_eq!(
+        sphere_pixels,
+        pixels_hitting(DVec3::new(0.0, 0.0, 5.0), 1.5)
+    );
+}
+
+#[test]
+fn matte_scene_casts_only_primary_and_shadow_rays() {
+    // Inside a sphere of radius 10 with a point light of intensity 100 at the eye: every pixel
+    // sees the inside head-on, N·L = 1, I/d² = 1, so Kd = 0.6 gives floor(0.6·255) = 153.
+    let mut s = scene();
+    s.max_depth = 9;
+    enclosing_sphere(
+        &mut s,
+        Material {
+            diffuse: Rgb::splat(0.6),
+            ..Material::default()
+        },
+    );
+    s.lights.push(Light::Point {
+        color: Rgb::splat(100.0),
+        position: DVec3::ZERO,
+    });
+    let r = run(&s);
+    assert_eq!(kinds(&r), (1200, 1200, 0, 0));
+    assert!(r.film.to_rgb8().pixels().all(|p| p.0 == [153, 153, 153]));
+}
+
+#[test]
+fn spot_light_casts_no_shadow_rays_outside_its_cone() {
+    let mut s = scene();
+    enclosing_sphere(&mut s, Material::default());
+    s.lights.push(Light::Spot {
+        color: Rgb::splat(100.0),
+        position: DVec3::ZERO,
+        direction: DVec3::Z,
+        inner_deg: 10.0,
+        outer_deg: 10.0,
+    });
+    let inside = (0..H)
+        .flat_map(|j| (0..W).map(move |i| (i, j)))
+        .filter(|&(i, j)| course_dir(i, j, 30.0).z >= 10f64.to_radians().cos())
+        .count() as u64;
+    assert!(inside > 20 && inside < 1200, "{inside}");
+    let r = run(&s);
+    assert_eq!(kinds(&r), (1200, inside, 0, 0));
+    let lit = r.film.to_rgb8().pixels().filter(|p| p.0[0] == 255).count() as u64;
+    assert_eq!(lit, inside);
+}
+
+#[test]
+fn lights_behind_the_surface_cast_no_shadow_rays() {
+    // A directional light shining along −z, toward the camera, lights the far side of the sphere
+    // only (every visible point has n_z < −0.3): no pixel faces it, so no shadow ray.
+    let mut s = scene();
+    s.spheres.push(Sphere {
+        center: DVec3::new(0.0, 0.0, 5.0),
+        radius: 1.5,
+        material: 0,
+    });
+    s.lights.push(Light::Directional {
+        color: Rgb::ONE,
+        direction: -DVec3::Z,
+    });
+    let r = run(&s);
+    assert_eq!(kinds(&r), (1200, 0, 0, 0));
+    // Reversed, it faces the camera: one shadow ray per sphere pixel, none blocked.
+    s.lights[0] = Light::Directional {
+        color: Rgb::ONE,
+        direction: DVec3::Z,
+    };
+    let hits = pixels_hitting(DVec3::new(0.0, 0.0, 5.0), 1.5);
+    assert_eq!(kinds(&run(&s)), (1200, hits, 0, 0));
+}
+
+#[test]
+fn mirror_rays_only_where_ks_is_set_and_depth_counts_bounces() {
+    // Inside a mirror sphere every ray bounces until max_depth: primary = depth 0, so
+    // max_depth = 3 casts exactly 3 mirror rays per pixel.
+    let mut s = scene();
+    s.max_depth = 3;
+    enclosing_sphere(
+        &mut s,
+        Material {
+            specular: Rgb::splat(0.5),
+            phong_exponent: 0.0,
+            ..Material::default()
+        },
+    );
+    assert_eq!(kinds(&run(&s)), (1200, 0, 3600, 0));
+    s.max_depth = 0;
+    assert_eq!(kinds(&run(&s)), (1200, 0, 0, 0));
+    // A convex mirror in the open: one mirror ray per pixel that sees it, none re-hits.
+    let mut s = scene();
+    let m = s.add_material(Material {
+        specular: Rgb::ONE,
+        ..Material::default()
+    });
+    s.spheres.push(Sphere {
+        center: DVec3::new(0.3, -0.2, 6.0),
+        radius: 2.0,
+        material: m,
+    });
+    let hits = pixels_hitting(DVec3::new(0.3, -0.2, 6.0), 2.0);
+    assert_eq!(kinds(&run(&s)), (1200, 0, hits, 0));
+}
+
+#[test]
+fn glass_casts_refracted_rays_in_and_out() {
+    // ior 1: straight through the sphere; entering and leaving are two refracted rays when
+    // max_depth ≥ 2, one when max_depth = 1.
+    let mut s = scene();
+    let m = s.add_material(Material {
+        diffuse: Rgb::ZERO,
+        transmissive: Rgb::ONE,
+        ior: 1.0,
+        ..Material::default()
+    });
+    let c = DVec3::new(-0.4, 0.1, 5.0);
+    s.spheres.push(Sphere {
+        center: c,
+        radius: 1.5,
+        material: m,
+    });
+    s.background = Rgb::new(0.2, 0.4, 0.6);
+    let hits = pixels_hitting(c, 1.5);
+    let r = run(&s);
+    assert_eq!(kinds(&r), (1200, 0, 0, 2 * hits));
+    // ior 1 glass is invisible: every pixel is the background.
+    assert!(r.film.to_rgb8().pixels().all(|p| p.0 == [51, 102, 153]));
+    s.max_depth = 1;
+    assert_eq!(kinds(&run(&s)), (1200, 0, 0, hits));
+}
+
+#[test]
+fn counts_and_image_do_not_depend_on_threads() {
+    let mut s = scene();
+    s.film = FilmSize {
+        width: 53,
+        height: 37,
+    };
+    let m = s.add_material(Material {
+        specular: Rgb::splat(0.4),
+        phong_exponent: 12.0,
+        transmissive: Rgb::splat(0.3),
+        ior: 1.5,
+        ..Material::default()
+    });
+    s.spheres.push(Sphere {
+        center: DVec3::new(0.0, 0.0, 5.0),
+        radius: 1.5,
+        material: m,
+    });
+    s.spheres.push(Sphere {
+        center: DVec3::new(0.0, -101.5, 5.0),
+        radius: 100.0,
+        material: 0,
+    });
+    s.lights.push(Light::Point {
+        color: Rgb::splat(20.0),
+        position: DVec3::new(2.0, 4.0, 1.0),
+    });
+    let one = render(
+        &s,
+        &RenderOptions {
+            threads: Some(1),
+            ..RenderOptions::default()
+        },
+    )
+    .unwrap();
+    let two = render(
+        &s,
+        &RenderOptions {
+            threads: Some(2),
+            ..RenderOptions::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(one.film, two.film);
+    assert_eq!(one.counts, two.counts);
+    assert!(one.counts.reflection > 0 && one.counts.refraction > 0);
+}
