@@ -10,6 +10,7 @@ pub mod integrator;
 pub mod light;
 pub mod plan;
 pub mod render;
+pub mod parse;
 pub mod scene;
 pub mod spawn;
 pub mod stats;
