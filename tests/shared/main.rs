@@ -3,6 +3,7 @@
 //! unless `TOOLKIT_REQUIRE_SHARED=1` (set by `.ci/run`), which turns a missing corpus into a failure.
 
 mod lecture;
+mod scenes;
 
 use std::path::PathBuf;
 
@@ -24,4 +25,3 @@ pub fn shared_dir() -> Option<PathBuf> {
     );
     None
 }
-mod scenes;
