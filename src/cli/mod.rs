@@ -9,6 +9,7 @@ mod filters;
 mod pattern;
 mod resize;
 mod rotate;
+mod trace;
 mod yuv;
 
 use std::process::ExitCode;
@@ -43,6 +44,8 @@ enum Command {
     Rotate(rotate::Args),
     /// Filter with a kernel, a Gaussian, a box or an unsharp mask.
     Convolve(convolve::Args),
+    /// Ray-trace a course scene file (or, with no file, the built-in demo scene).
+    Trace(trace::Args),
 }
 
 /// Parse the command line and run the chosen subcommand.
@@ -66,5 +69,6 @@ pub fn run() -> anyhow::Result<ExitCode> {
         Command::Filters(args) => filters::run(args),
         Command::Rotate(args) => rotate::run(args),
         Command::Convolve(args) => convolve::run(args),
+        Command::Trace(args) => trace::run(args),
     }
 }

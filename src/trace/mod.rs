@@ -4,13 +4,14 @@
 //! the effects the scene calls for, builds a BVH, traces, fills a film and quantises it.
 
 pub mod bvh;
+pub mod demo;
 pub mod film;
 pub mod geom;
 pub mod integrator;
 pub mod light;
+pub mod parse;
 pub mod plan;
 pub mod render;
-pub mod parse;
 pub mod scene;
 pub mod spawn;
 pub mod stats;

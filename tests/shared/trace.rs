@@ -1,0 +1,105 @@
+//! The tracer against the course: the four reference renders reproduced (≥ 99% of pixels within
+//! ±2 levels in every channel), and every official scene of both syntaxes read and rendered.
+
+use std::path::Path;
+
+use toolkit::trace::parse::{self, Options};
+use toolkit::trace::render::{RenderOptions, render};
+use toolkit::trace::scene::FilmSize;
+
+use crate::shared_dir;
+
+/// (fraction within ±2 in all channels, fraction exact) of our render of `scene` against `png`.
+fn match_reference(scene: &Path, png: &Path) -> (f64, f64) {
+    let parsed = parse::read_scene(scene, Options::default()).unwrap();
+    let ours = render(&parsed.scene, &RenderOptions::default())
+        .unwrap()
+        .film
+        .to_rgb8();
+    let reference = image::open(png).unwrap().to_rgb8();
+    assert_eq!(
+        ours.dimensions(),
+        reference.dimensions(),
+        "{}",
+        scene.display()
+    );
+    let (mut close, mut exact) = (0usize, 0usize);
+    for (a, b) in ours.pixels().zip(reference.pixels()) {
+        let d = (0..3)
+            .map(|c| (a.0[c] as i32 - b.0[c] as i32).abs())
+            .max()
+            .unwrap();
+        close += (d <= 2) as usize;
+        exact += (d == 0) as usize;
+    }
+    let n = (ours.width() * ours.height()) as f64;
+    (close as f64 / n, exact as f64 / n)
+}
+
+#[test]
+fn reference_renders_are_reproduced() {
+    let Some(shared) = shared_dir() else { return };
+    let scenes = shared.join("scenes");
+    for (name, scene) in [
+        ("ambient_sphere", "ambient_sphere.scn"),
+        ("spot_sphere", "spot_sphere.scn"),
+        ("spheres1", "spheres1.scn"),
+        ("triangle", "triangle.scn"),
+    ] {
+        for dir in ["guy2017", "guy-colon"] {
+            let file = if dir == "guy2017" {
+                scene.to_string()
+            } else {
+                scene.replace(".scn", ".txt")
+            };
+            let (close, exact) = match_reference(
+                &scenes.join(dir).join(&file),
+                &scenes.join("reference").join(format!("{name}.png")),
+            );
+            eprintln!(
+                "{dir}/{file}: {:.3}% within ±2, {:.3}% exact",
+                close * 100.0,
+                exact * 100.0
+            );
+            assert!(
+                close >= 0.99,
+                "{dir}/{file}: only {:.3}% within ±2",
+                close * 100.0
+            );
+        }
+    }
+}
+
+#[test]
+fn every_official_scene_renders() {
+    let Some(shared) = shared_dir() else { return };
+    let mut count = 0;
+    for dir in ["guy2017", "guy-colon"] {
+        let mut files: Vec<_> = std::fs::read_dir(shared.join("scenes").join(dir))
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.is_file())
+            .collect();
+        files.sort();
+        for path in files {
+            let mut scene = parse::read_scene(&path, Options::default())
+                .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+                .scene;
+            // Every scene at a quarter of its size (at least 16 pixels high), to keep the run
+            // short; the full-size renders are timed in `benches/trace.rs`.
+            let FilmSize { width, height } = scene.film;
+            scene.film = FilmSize {
+                width: (width / 4).max(16),
+                height: (height / 4).max(16),
+            };
+            let r = render(&scene, &RenderOptions::default())
+                .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            assert_eq!(
+                r.counts.primary,
+                scene.film.width as u64 * scene.film.height as u64
+            );
+            count += 1;
+        }
+    }
+    assert!(count >= 40, "only {count} scenes found");
+}
