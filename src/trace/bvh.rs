@@ -192,8 +192,10 @@ impl Bvh {
         found
     }
 
-    /// Visit the leaves the ray reaches, near child first, calling `visit(index, primitive)` for
-    /// each primitive; `visit` returns (stop, the new distance limit for box tests).
+    /// Visit the leaves the ray reaches, nearest box first, calling `visit(index, primitive)`
+    /// for each primitive; `visit` returns (stop, the new distance limit). Both children's boxes
+    /// are tested at their parent, so only boxes the ray enters go on the stack, with their entry
+    /// distance: a box entered beyond the closest hit so far is skipped when popped.
     #[inline]
     fn traverse(
         &self,
@@ -201,46 +203,65 @@ impl Bvh {
         counts: &mut TraversalCounts,
         mut visit: impl FnMut(usize, &Primitive) -> (bool, f64),
     ) {
-        if self.nodes.is_empty() {
+        let Some(root) = self.nodes.first() else {
+            return;
+        };
+        let mut t_limit = f64::INFINITY;
+        counts.node_tests += 1;
+        if root.bounds.hit(ray.origin, ray.inv_dir, t_limit).is_none() {
             return;
         }
-        let negative = [ray.dir.x < 0.0, ray.dir.y < 0.0, ray.dir.z < 0.0];
-        let mut t_limit = f64::INFINITY;
-        let mut stack = [0u32; 2 * MAX_SAH_DEPTH];
+        let mut stack = [(0u32, 0.0f64); 2 * MAX_SAH_DEPTH];
         let mut top = 0usize;
         let mut current = 0usize;
         loop {
             let node = &self.nodes[current];
-            counts.node_tests += 1;
-            if node.bounds.hit(ray.origin, ray.inv_dir, t_limit).is_some() {
-                if node.count > 0 {
-                    let first = node.offset as usize;
-                    for i in first..first + node.count as usize {
-                        counts.primitive_tests += 1;
-                        let (stop, limit) = visit(i, &self.primitives[i]);
-                        if stop {
-                            return;
-                        }
-                        t_limit = limit;
+            if node.count > 0 {
+                let first = node.offset as usize;
+                for i in first..first + node.count as usize {
+                    counts.primitive_tests += 1;
+                    let (stop, limit) = visit(i, &self.primitives[i]);
+                    if stop {
+                        return;
                     }
-                } else {
-                    // Near child first: the first child holds the lower half of the split axis.
-                    let (near, far) = if negative[node.axis as usize] {
-                        (node.offset as usize, current + 1)
-                    } else {
-                        (current + 1, node.offset as usize)
-                    };
-                    stack[top] = far as u32;
-                    top += 1;
-                    current = near;
-                    continue;
+                    t_limit = limit;
+                }
+            } else {
+                let (a, b) = (current + 1, node.offset as usize);
+                counts.node_tests += 2;
+                let ta = self.nodes[a].bounds.hit(ray.origin, ray.inv_dir, t_limit);
+                let tb = self.nodes[b].bounds.hit(ray.origin, ray.inv_dir, t_limit);
+                match (ta, tb) {
+                    (Some(ta), Some(tb)) => {
+                        let (near, far, t_far) = if ta <= tb { (a, b, tb) } else { (b, a, ta) };
+                        stack[top] = (far as u32, t_far);
+                        top += 1;
+                        current = near;
+                        continue;
+                    }
+                    (Some(_), None) => {
+                        current = a;
+                        continue;
+                    }
+                    (None, Some(_)) => {
+                        current = b;
+                        continue;
+                    }
+                    (None, None) => {}
                 }
             }
-            if top == 0 {
-                return;
+            // Pop the nearest pending box that still starts before the closest hit.
+            loop {
+                if top == 0 {
+                    return;
+                }
+                top -= 1;
+                let (index, t_enter) = stack[top];
+                if t_enter <= t_limit {
+                    current = index as usize;
+                    break;
+                }
             }
-            top -= 1;
-            current = stack[top] as usize;
         }
     }
 }

@@ -51,26 +51,21 @@ impl Bounds {
 
     /// Entry distance of the ray into the box if it enters within `[0, t_max]`.
     ///
-    /// `inv_dir` is `1 / dir` per component (±∞ for a zero component). The far distance is
+    /// `inv_dir` is `1 / dir` per component, finite: ±`f64::MAX` for a zero component (see
+    /// [`TraceRay`](super::ray::TraceRay)), so no 0·∞ NaN arises for a ray parallel to a slab
+    /// and starting on its plane; on the face counts as inside. The far distance is
     /// enlarged by 1 + 2γ(3) so rounding cannot make a ray that grazes a face miss (Ize 2013;
     /// pbrt-v4 `Bounds3::IntersectP`).
     #[inline]
     pub fn hit(&self, origin: DVec3, inv_dir: DVec3, t_max: f64) -> Option<f64> {
         let t0 = (self.min - origin) * inv_dir;
         let t1 = (self.max - origin) * inv_dir;
-        // 0·∞ = NaN only for a ray parallel to an axis starting exactly on that slab's plane: the
-        // slab then does not constrain the ray (on the face counts as inside).
-        let near = nan_to(t0, f64::NEG_INFINITY).min(nan_to(t1, f64::NEG_INFINITY));
-        let far = nan_to(t0, f64::INFINITY).max(nan_to(t1, f64::INFINITY)) * FAR_SCALE;
+        let near = t0.min(t1);
+        let far = t0.max(t1) * FAR_SCALE;
         let t_near = near.x.max(near.y).max(near.z).max(0.0);
         let t_far = far.x.min(far.y).min(far.z).min(t_max);
         (t_near <= t_far).then_some(t_near)
     }
-}
-
-#[inline]
-fn nan_to(v: DVec3, replacement: f64) -> DVec3 {
-    DVec3::select(v.is_nan_mask(), DVec3::splat(replacement), v)
 }
 
 /// 1 + 2γ(3), the robust slab test's enlargement of far distances.
@@ -87,7 +82,7 @@ mod tests {
             max: DVec3::splat(1.0),
         };
         let o = DVec3::new(0.0, 0.0, -5.0);
-        let inv = DVec3::ONE / DVec3::Z;
+        let inv = super::super::ray::TraceRay::new(DVec3::ZERO, DVec3::Z).inv_dir;
         assert_eq!(b.hit(o, inv, f64::INFINITY), Some(4.0));
         assert_eq!(b.hit(o, inv, 3.0), None);
         // Parallel to the x slabs, exactly on the face plane x = 1: still inside (grazing).

@@ -10,7 +10,8 @@ pub struct TraceRay {
     pub origin: DVec3,
     /// Unit direction.
     pub dir: DVec3,
-    /// 1/dir per component (±∞ where a component is 0).
+    /// 1/dir per component, with ±`f64::MAX` instead of ±∞ where a component is ±0: a slab the
+    /// ray is parallel to then gives ±∞ or 0, never the NaN of 0·∞ (Ize 2013 discusses both).
     pub inv_dir: DVec3,
     /// The axes permuted so that `dir[k[2]]` has the largest magnitude (Woop et al. 2013).
     pub k: [usize; 3],
@@ -35,7 +36,7 @@ impl TraceRay {
         TraceRay {
             origin,
             dir,
-            inv_dir: DVec3::ONE / dir,
+            inv_dir: (DVec3::ONE / dir).clamp(DVec3::splat(-f64::MAX), DVec3::splat(f64::MAX)),
             k: [kx, ky, kz],
             shear: DVec3::new(-dir[kx] / dz, -dir[ky] / dz, 1.0 / dz),
         }
