@@ -25,3 +25,4 @@ pub fn shared_dir() -> Option<PathBuf> {
     );
     None
 }
+mod scenes;
