@@ -4,6 +4,7 @@
 
 mod lecture;
 mod scenes;
+mod trace;
 
 use std::path::PathBuf;
 
