@@ -23,3 +23,4 @@ pub mod plot;
 pub mod project;
 pub mod resample;
 pub mod tradeoff;
+pub mod trace;

@@ -12,6 +12,7 @@ mod project;
 mod resize;
 mod rotate;
 mod tradeoff;
+mod trace;
 mod yuv;
 
 use std::process::ExitCode;
@@ -53,6 +54,8 @@ enum Command {
     /// Project points through a camera (perspective, shifted, orthographic, oblique,
     /// axonometric); --draw draws a wireframe, --sheet the nine classical views.
     Project(Box<project::Args>),
+    /// Ray-trace a course scene file (or, with no file, the built-in demo scene).
+    Trace(trace::Args),
 }
 
 /// Parse the command line and run the chosen subcommand.
@@ -79,5 +82,6 @@ pub fn run() -> anyhow::Result<ExitCode> {
         Command::Tradeoff(args) => tradeoff::run(args),
         Command::Fov(args) => fov::run(args),
         Command::Project(args) => project::run(*args),
+        Command::Trace(args) => trace::run(args),
     }
 }

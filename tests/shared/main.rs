@@ -4,6 +4,8 @@
 
 mod lecture;
 mod perspective;
+mod scenes;
+mod trace;
 
 use std::path::PathBuf;
 
