@@ -96,7 +96,9 @@ fn bench(c: &mut Criterion) {
         group.bench_function(format!("fir/{name}/linear"), |b| {
             b.iter(|| {
                 let mut linear = fir::images::Image::new(from, from, fir::PixelType::U16x3);
-                mapper.forward_map(black_box(&src), &mut linear).expect("maps");
+                mapper
+                    .forward_map(black_box(&src), &mut linear)
+                    .expect("maps");
                 let mut small = fir::images::Image::new(to, to, fir::PixelType::U16x3);
                 resizer
                     .resize(&linear, &mut small, &lanczos3)

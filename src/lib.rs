@@ -22,5 +22,5 @@ pub mod pattern;
 pub mod plot;
 pub mod project;
 pub mod resample;
-pub mod tradeoff;
 pub mod trace;
+pub mod tradeoff;

@@ -35,7 +35,12 @@ struct RotateArgs {
     /// Input image (converted to 8-bit RGB).
     image: String,
     /// The angle in degrees.
-    #[arg(long, value_name = "A", default_value_t = 30.0, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "A",
+        default_value_t = 30.0,
+        allow_negative_numbers = true
+    )]
     degrees: f64,
     /// Resampling filter.
     #[arg(long, default_value = "lanczos3", value_parser = super::filters::parse_filter)]

@@ -11,8 +11,8 @@ mod pattern;
 mod project;
 mod resize;
 mod rotate;
-mod tradeoff;
 mod trace;
+mod tradeoff;
 mod yuv;
 
 use std::process::ExitCode;
