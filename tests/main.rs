@@ -7,6 +7,7 @@ mod io;
 mod pattern;
 mod resize;
 mod rotate;
+mod trace;
 mod util;
 mod yuv;
 

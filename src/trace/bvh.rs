@@ -208,7 +208,7 @@ impl Bvh {
         };
         let mut t_limit = f64::INFINITY;
         counts.node_tests += 1;
-        if root.bounds.hit(ray.origin, ray.inv_dir, t_limit).is_none() {
+        if root.bounds.hit(ray, t_limit).is_none() {
             return;
         }
         let mut stack = [(0u32, 0.0f64); 2 * MAX_SAH_DEPTH];
@@ -229,8 +229,8 @@ impl Bvh {
             } else {
                 let (a, b) = (current + 1, node.offset as usize);
                 counts.node_tests += 2;
-                let ta = self.nodes[a].bounds.hit(ray.origin, ray.inv_dir, t_limit);
-                let tb = self.nodes[b].bounds.hit(ray.origin, ray.inv_dir, t_limit);
+                let ta = self.nodes[a].bounds.hit(ray, t_limit);
+                let tb = self.nodes[b].bounds.hit(ray, t_limit);
                 match (ta, tb) {
                     (Some(ta), Some(tb)) => {
                         let (near, far, t_far) = if ta <= tb { (a, b, tb) } else { (b, a, ta) };

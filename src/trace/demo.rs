@@ -116,7 +116,7 @@ pub fn scene() -> Scene {
 }
 
 /// A smooth gem: an octahedron subdivided twice, vertices pushed onto the sphere and given their
-/// radial normals, as `normal_triangle`s (64 triangles).
+/// radial normals, as `normal_triangle`s (8·4² = 128 triangles).
 fn gem(s: &mut Scene, center: DVec3, radius: f64, material: MaterialId) {
     let axes = [
         DVec3::X,
@@ -192,7 +192,7 @@ mod tests {
     fn demo_uses_every_feature() {
         let s = scene();
         assert!(s.validate().is_ok());
-        assert_eq!(s.triangles.len(), 2 + 64 + 4);
+        assert_eq!(s.triangles.len(), 2 + 128 + 4);
         let plan = Plan::new(&s);
         assert_eq!(plan.max_depth, 6);
         let m = &plan.materials;

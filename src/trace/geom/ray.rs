@@ -10,9 +10,10 @@ pub struct TraceRay {
     pub origin: DVec3,
     /// Unit direction.
     pub dir: DVec3,
-    /// 1/dir per component, with ±`f64::MAX` instead of ±∞ where a component is ±0: a slab the
-    /// ray is parallel to then gives ±∞ or 0, never the NaN of 0·∞ (Ize 2013 discusses both).
+    /// 1/dir per component (±∞ where a component is ±0).
     pub inv_dir: DVec3,
+    /// Whether a component of `dir` is zero: the slab test then guards against 0·∞.
+    pub axis_parallel: bool,
     /// The axes permuted so that `dir[k[2]]` has the largest magnitude (Woop et al. 2013).
     pub k: [usize; 3],
     /// Shear taking the permuted direction to +z: (−dx/dz, −dy/dz, 1/dz).
@@ -36,7 +37,8 @@ impl TraceRay {
         TraceRay {
             origin,
             dir,
-            inv_dir: (DVec3::ONE / dir).clamp(DVec3::splat(-f64::MAX), DVec3::splat(f64::MAX)),
+            inv_dir: DVec3::ONE / dir,
+            axis_parallel: dir.x == 0.0 || dir.y == 0.0 || dir.z == 0.0,
             k: [kx, ky, kz],
             shear: DVec3::new(-dir[kx] / dz, -dir[ky] / dz, 1.0 / dz),
         }
