@@ -49,7 +49,8 @@ impl TriangleGeom {
         let s = ray.shear;
         let mut q = [DVec3::ZERO; 3];
         for (qi, pi) in q.iter_mut().zip(self.p) {
-            let v = pi - ray.origin;
+            // Array indexing, not `DVec3`'s `Index` (a match per access).
+            let v = (pi - ray.origin).to_array();
             let (x, y, z) = (v[kx], v[ky], v[kz]);
             *qi = DVec3::new(x + s.x * z, y + s.y * z, z);
         }
