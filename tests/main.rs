@@ -9,6 +9,7 @@ mod project;
 mod resize;
 mod rotate;
 mod tradeoff;
+mod trace;
 mod util;
 mod yuv;
 
