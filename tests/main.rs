@@ -8,8 +8,8 @@ mod pattern;
 mod project;
 mod resize;
 mod rotate;
-mod tradeoff;
 mod trace;
+mod tradeoff;
 mod util;
 mod yuv;
 
