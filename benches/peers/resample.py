@@ -37,23 +37,7 @@ import tempfile
 import time
 from pathlib import Path
 
-REPO = Path(__file__).resolve().parents[2]
-CONVERT = "/usr/bin/convert"  # Debian's ImageMagick 6, not a stand-in earlier on PATH.
-POLICY = """<?xml version="1.0" encoding="UTF-8"?>
-<policymap>
-  <policy domain="resource" name="memory" value="4GiB"/>
-  <policy domain="resource" name="map" value="8GiB"/>
-  <policy domain="resource" name="area" value="1GP"/>
-  <policy domain="resource" name="disk" value="16GiB"/>
-</policymap>
-"""
-
-
-def toolkit_path(arg):
-    if arg:
-        return Path(arg)
-    target = os.environ.get("CARGO_TARGET_DIR")
-    return (Path(target) if target else REPO / "target") / "release" / "toolkit"
+from peers import CONVERT, POLICY, toolkit_path  # benches/peers/peers.py, beside this script
 
 
 def wall_ms(cmd, env):

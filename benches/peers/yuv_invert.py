@@ -48,25 +48,7 @@ from pathlib import Path
 
 import numpy as np
 
-REPO = Path(__file__).resolve().parents[2]
-DEFAULT_TOOLKIT = REPO / "target" / "release" / "toolkit"
-CONVERT = "/usr/bin/convert"  # Debian's ImageMagick 6, not a stand-in earlier on PATH.
-
-POLICY = """<?xml version="1.0" encoding="UTF-8"?>
-<policymap>
-  <policy domain="resource" name="memory" value="4GiB"/>
-  <policy domain="resource" name="map" value="8GiB"/>
-  <policy domain="resource" name="area" value="1GP"/>
-  <policy domain="resource" name="disk" value="16GiB"/>
-</policymap>
-"""
-
-
-def toolkit_path(arg):
-    if arg:
-        return Path(arg)
-    target = os.environ.get("CARGO_TARGET_DIR")
-    return Path(target) / "release" / "toolkit" if target else DEFAULT_TOOLKIT
+from peers import CONVERT, POLICY, toolkit_path  # benches/peers/peers.py, beside this script
 
 
 def lecture_affine(toolkit):
