@@ -5,7 +5,9 @@ mod bench;
 mod common;
 mod compare;
 mod convolve;
+mod dither;
 mod filters;
+mod palettes;
 mod pattern;
 mod resize;
 mod rotate;
@@ -43,6 +45,10 @@ enum Command {
     Rotate(rotate::Args),
     /// Filter with a kernel, a Gaussian, a box or an unsharp mask.
     Convolve(convolve::Args),
+    /// Reduce an image to a palette with error diffusion, ordered or noise dithering.
+    Dither(dither::Args),
+    /// List the built-in palettes with swatches; --plot draws them.
+    Palettes(palettes::Args),
 }
 
 /// Parse the command line and run the chosen subcommand.
@@ -66,5 +72,7 @@ pub fn run() -> anyhow::Result<ExitCode> {
         Command::Filters(args) => filters::run(args),
         Command::Rotate(args) => rotate::run(args),
         Command::Convolve(args) => convolve::run(args),
+        Command::Dither(args) => dither::run(args),
+        Command::Palettes(args) => palettes::run(args),
     }
 }

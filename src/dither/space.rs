@@ -1,0 +1,214 @@
+//! The two colour spaces of dithering: where error is accumulated (the *working* space: linear
+//! light by default, so a dithered area emits the light of the original) and where "nearest" is
+//! judged (the *distance* space: Oklab by default, so the chosen colour is the one that looks
+//! closest). Also the image's pixels loaded into the working space, with a transparency mask.
+
+use image::DynamicImage;
+use palette::convert::FromColorUnclamped;
+use palette::{LinSrgb, Oklab};
+use rayon::prelude::*;
+
+use crate::color::srgb;
+
+/// Where error diffusion accumulates error and ordered dithering mixes colours.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Colorspace {
+    /// Linear light: a 50 % black/white mix is linear 0.5 (sRGB 188), as the eye sees it.
+    #[default]
+    Linear,
+    /// The stored sRGB values, as most tools do: mixes come out too dark.
+    Srgb,
+}
+
+/// How the distance between two colours is measured when choosing the nearest.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Distance {
+    /// Euclidean in Oklab: perceptual.
+    #[default]
+    Oklab,
+    /// Euclidean in linear-light RGB.
+    Linear,
+    /// Euclidean in stored sRGB values.
+    Rgb,
+}
+
+/// The working space and the distance space together.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Space {
+    /// Where error is accumulated.
+    pub colorspace: Colorspace,
+    /// How nearness is judged.
+    pub distance: Distance,
+}
+
+impl Space {
+    /// An 8-bit sRGB colour in the working space.
+    pub fn from_srgb8(&self, c: [u8; 3]) -> [f32; 3] {
+        match self.colorspace {
+            Colorspace::Linear => c.map(|v| srgb::decode_table_u8()[v as usize]),
+            Colorspace::Srgb => c.map(|v| v as f32 / 255.0),
+        }
+    }
+
+    /// A working-space colour in the distance space.
+    pub fn to_distance(&self, w: [f32; 3]) -> [f32; 3] {
+        let linear = || match self.colorspace {
+            Colorspace::Linear => w,
+            Colorspace::Srgb => w.map(srgb::decode),
+        };
+        match self.distance {
+            Distance::Oklab => {
+                let [r, g, b] = linear();
+                let lab = Oklab::from_color_unclamped(LinSrgb::new(r, g, b));
+                [lab.l, lab.a, lab.b]
+            }
+            Distance::Linear => linear(),
+            Distance::Rgb => match self.colorspace {
+                Colorspace::Linear => w.map(|v| srgb::encode(v.max(0.0))),
+                Colorspace::Srgb => w,
+            },
+        }
+    }
+}
+
+/// An image loaded for dithering: working-space colour per pixel, and which pixels are opaque
+/// enough to be dithered (the others become the transparent entry).
+#[derive(Debug, Clone)]
+pub struct Working {
+    /// Width in pixels.
+    pub width: usize,
+    /// Height in pixels.
+    pub height: usize,
+    /// Row-major working-space colours (straight, not premultiplied).
+    pub pixels: Vec<[f32; 3]>,
+    /// Per pixel, whether it is dithered; `None` when every pixel is.
+    pub opaque: Option<Vec<bool>>,
+}
+
+impl Working {
+    /// Load `img`. A pixel whose alpha, on an 8-bit scale, is below `alpha_threshold` is
+    /// transparent; any other keeps its colour and becomes opaque.
+    pub fn load(img: &DynamicImage, colorspace: Colorspace, alpha_threshold: u8) -> Working {
+        let (width, height) = (img.width() as usize, img.height() as usize);
+        let threshold = alpha_threshold as f32 / 255.0;
+        let space = Space {
+            colorspace,
+            distance: Distance::Oklab,
+        };
+        let (pixels, alpha): (Vec<[f32; 3]>, Option<Vec<f32>>) = match img {
+            DynamicImage::ImageRgb8(buf) => (
+                buf.as_raw()
+                    .par_chunks_exact(3)
+                    .map(|p| space.from_srgb8([p[0], p[1], p[2]]))
+                    .collect(),
+                None,
+            ),
+            DynamicImage::ImageRgba8(buf) => {
+                let raw = buf.as_raw();
+                (
+                    raw.par_chunks_exact(4)
+                        .map(|p| space.from_srgb8([p[0], p[1], p[2]]))
+                        .collect(),
+                    Some(raw.chunks_exact(4).map(|p| p[3] as f32 / 255.0).collect()),
+                )
+            }
+            DynamicImage::ImageRgb32F(_) | DynamicImage::ImageRgba32F(_) => {
+                // Float images hold linear light (see `io`).
+                let buf = img.to_rgba32f();
+                let raw = buf.as_raw();
+                let pixels = raw
+                    .par_chunks_exact(4)
+                    .map(|p| {
+                        let lin = [p[0], p[1], p[2]].map(|v| v.clamp(0.0, 1.0));
+                        match colorspace {
+                            Colorspace::Linear => lin,
+                            Colorspace::Srgb => lin.map(srgb::encode),
+                        }
+                    })
+                    .collect();
+                let alpha = img
+                    .color()
+                    .has_alpha()
+                    .then(|| raw.chunks_exact(4).map(|p| p[3]).collect());
+                (pixels, alpha)
+            }
+            _ => {
+                let buf = img.to_rgba16();
+                let raw = buf.as_raw();
+                let pixels = raw
+                    .par_chunks_exact(4)
+                    .map(|p| {
+                        let enc = [p[0], p[1], p[2]].map(|v| v as f32 / 65535.0);
+                        match colorspace {
+                            Colorspace::Linear => enc.map(srgb::decode),
+                            Colorspace::Srgb => enc,
+                        }
+                    })
+                    .collect();
+                let alpha = img
+                    .color()
+                    .has_alpha()
+                    .then(|| raw.chunks_exact(4).map(|p| p[3] as f32 / 65535.0).collect());
+                (pixels, alpha)
+            }
+        };
+        // Compare on the 8-bit scale the threshold is given in, so 16-bit and float alpha agree.
+        let opaque = alpha
+            .map(|a| {
+                a.iter()
+                    .map(|&a| (a * 255.0).round() >= threshold * 255.0)
+                    .collect::<Vec<bool>>()
+            })
+            .filter(|mask| mask.iter().any(|&o| !o));
+        Working {
+            width,
+            height,
+            pixels,
+            opaque,
+        }
+    }
+
+    /// Whether pixel `i` is dithered.
+    pub fn is_opaque(&self, i: usize) -> bool {
+        self.opaque.as_ref().is_none_or(|m| m[i])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn distance_spaces_agree_on_black_and_white() {
+        for colorspace in [Colorspace::Linear, Colorspace::Srgb] {
+            for distance in [Distance::Oklab, Distance::Linear, Distance::Rgb] {
+                let s = Space {
+                    colorspace,
+                    distance,
+                };
+                let w = s.to_distance(s.from_srgb8([255; 3]));
+                assert!((w[0] - 1.0).abs() < 1e-4, "{s:?} {w:?}");
+                assert!(s.to_distance(s.from_srgb8([0; 3]))[0].abs() < 1e-6);
+            }
+        }
+        let lin = Space::default().from_srgb8([188, 0, 0]);
+        assert!((lin[0] - 0.502_886).abs() < 1e-5);
+    }
+
+    #[test]
+    fn alpha_threshold_makes_the_mask() {
+        let img = image::RgbaImage::from_fn(4, 1, |x, _| {
+            image::Rgba([10, 20, 30, [0, 1, 127, 255][x as usize]])
+        });
+        let img = DynamicImage::from(img);
+        let mask = |t| Working::load(&img, Colorspace::Linear, t).opaque;
+        assert_eq!(mask(1), Some(vec![false, true, true, true]));
+        assert_eq!(mask(128), Some(vec![false, false, false, true]));
+        assert_eq!(mask(0), None);
+        let sixteen = DynamicImage::from(img.to_rgba16());
+        assert_eq!(
+            Working::load(&sixteen, Colorspace::Linear, 128).opaque,
+            mask(128)
+        );
+    }
+}
