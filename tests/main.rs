@@ -3,6 +3,7 @@
 
 mod compare;
 mod convolve;
+mod dither;
 mod io;
 mod pattern;
 mod resize;

@@ -64,17 +64,12 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         print_json(&entries)?;
     } else if args.name.is_some() {
         for c in palettes[0].colors() {
-            println!("{} {}", hex(c), swatches(std::slice::from_ref(c), color));
+            println!("{}{}", hex(c), swatches(std::slice::from_ref(c), color));
         }
     } else {
         for (b, p) in chosen.iter().zip(&palettes) {
-            println!(
-                "{:<12} {:>4}  {:<46} {}",
-                b.name,
-                p.len(),
-                b.description,
-                swatches(p.colors(), color)
-            );
+            let line = format!("{:<12} {:>4}  {:<46}", b.name, p.len(), b.description);
+            println!("{}{}", line.trim_end(), swatches(p.colors(), color));
         }
     }
     if args.plot.is_some() && args.name.is_none() && !args.json {
@@ -85,16 +80,17 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// Two-character blocks in 24-bit terminal colour (nothing when not a terminal).
+/// A space and two-character blocks in 24-bit terminal colour (nothing when not a terminal).
 fn swatches(colors: &[[u8; 3]], color: bool) -> String {
     if !color {
         return String::new();
     }
-    let mut s: String = colors
+    let mut s = " ".to_string();
+    s += &colors
         .iter()
         .take(COLUMNS)
         .map(|[r, g, b]| format!("\x1b[48;2;{r};{g};{b}m  "))
-        .collect();
+        .collect::<String>();
     s += "\x1b[0m";
     if colors.len() > COLUMNS {
         s += &format!(" +{}", colors.len() - COLUMNS);

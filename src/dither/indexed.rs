@@ -148,6 +148,11 @@ impl IndexedImage {
                 encoder.set_color(png::ColorType::Indexed);
                 encoder.set_depth(depth);
                 encoder.set_palette(rgb);
+                // Filters do not help palette indices (the PNG spec advises none for them), and
+                // zlib level 3 compresses dithered indices within a few % of level 6 at a
+                // fraction of the time.
+                encoder.set_filter(png::Filter::NoFilter);
+                encoder.set_deflate_compression(png::DeflateCompression::Level(3));
                 if self.has_transparency() {
                     // tRNS lists alpha for the first entries; the transparent one is first, so
                     // usually this is one byte.

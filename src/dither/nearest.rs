@@ -1,4 +1,5 @@
-//! Nearest palette colour, fast and exact: a 32×32×32 grid over the working-space cube lists,
+//! Nearest palette colour, fast and exact: a 64×64×64 grid (32³ for palettes over 256
+//! colours, to bound the build time) over the working-space cube lists,
 //! for each cell, the only palette colours that can be nearest to any point in it, so most
 //! queries are one table read and the rest compare two or three colours instead of 256.
 //!
@@ -15,8 +16,11 @@ use rayon::prelude::*;
 use super::palette::Palette;
 use super::space::Space;
 
-/// Cells per axis of the grid.
-const GRID: usize = 32;
+/// Cells per axis of the grid for palettes of up to 256 colours: fine enough that most queries
+/// of error diffusion land in a cell with one candidate (measured in `benches/dither.rs`).
+const FINE_GRID: usize = 64;
+/// Cells per axis for larger palettes.
+const COARSE_GRID: usize = 32;
 /// Safety factor on the sampled cell radius (see the module documentation).
 const RADIUS_MARGIN: f32 = 1.5;
 
@@ -24,6 +28,8 @@ const RADIUS_MARGIN: f32 = 1.5;
 #[derive(Debug, Clone)]
 pub struct NearestSearch {
     space: Space,
+    /// Cells per axis.
+    grid: usize,
     /// Palette colours in the working space.
     colors: Vec<[f32; 3]>,
     /// Palette colours in the distance space.
@@ -46,9 +52,14 @@ impl NearestSearch {
             .map(|&c| space.from_srgb8(c))
             .collect();
         let points: Vec<[f32; 3]> = colors.iter().map(|&c| space.to_distance(c)).collect();
-        let per_cell: Vec<Vec<u16>> = (0..GRID * GRID * GRID)
+        let grid = if points.len() <= 256 {
+            FINE_GRID
+        } else {
+            COARSE_GRID
+        };
+        let per_cell: Vec<Vec<u16>> = (0..grid * grid * grid)
             .into_par_iter()
-            .map(|cell| cell_candidates(cell, space, &points))
+            .map(|cell| cell_candidates(cell, grid, space, &points))
             .collect();
         let mut cells = Vec::with_capacity(per_cell.len());
         let mut candidates = Vec::new();
@@ -58,6 +69,7 @@ impl NearestSearch {
         }
         NearestSearch {
             space,
+            grid,
             colors,
             points,
             cells,
@@ -75,8 +87,9 @@ impl NearestSearch {
     #[inline]
     pub fn nearest(&self, v: [f32; 3]) -> u16 {
         let v = v.map(|c| c.clamp(0.0, 1.0));
-        let [i, j, k] = v.map(|c| ((c * GRID as f32) as usize).min(GRID - 1));
-        let (start, len) = self.cells[(i * GRID + j) * GRID + k];
+        let grid = self.grid;
+        let [i, j, k] = v.map(|c| ((c * grid as f32) as usize).min(grid - 1));
+        let (start, len) = self.cells[(i * grid + j) * grid + k];
         let list = &self.candidates[start as usize..start as usize + len as usize];
         if let [only] = list {
             return *only;
@@ -113,11 +126,11 @@ fn nearest_point(q: [f32; 3], points: &[[f32; 3]]) -> (u16, f32) {
 }
 
 /// The palette indices that can be nearest somewhere in grid cell `cell`.
-fn cell_candidates(cell: usize, space: Space, points: &[[f32; 3]]) -> Vec<u16> {
-    let corner = [cell / (GRID * GRID), cell / GRID % GRID, cell % GRID];
+fn cell_candidates(cell: usize, grid: usize, space: Space, points: &[[f32; 3]]) -> Vec<u16> {
+    let corner = [cell / (grid * grid), cell / grid % grid, cell % grid];
     let at = |t: [usize; 3]| {
         // t in 0..=2 per axis: the cell's low side, middle and high side.
-        let w = std::array::from_fn(|a| (corner[a] as f32 + t[a] as f32 * 0.5) / GRID as f32);
+        let w = std::array::from_fn(|a| (corner[a] as f32 + t[a] as f32 * 0.5) / grid as f32);
         space.to_distance(w)
     };
     let centre = at([1, 1, 1]);

@@ -16,9 +16,10 @@
 //! Everything is deterministic: no sampling, ties broken by index, so the same image gives the
 //! same palette with any seed and any thread count.
 
+use std::borrow::Cow;
 use std::collections::HashMap;
 
-use image::DynamicImage;
+use image::{DynamicImage, RgbImage};
 use palette::convert::FromColorUnclamped;
 use palette::{LinSrgb, Oklab};
 use rayon::prelude::*;
@@ -62,22 +63,20 @@ pub fn generate(
     if !(1..=256).contains(&n) {
         return Err(DitherError::ColorCount(n));
     }
-    let rgb = img.to_rgb8();
-    let pixels: Vec<[u8; 3]> = rgb
-        .as_raw()
-        .chunks_exact(3)
-        .enumerate()
-        .filter(|(i, _)| opaque.is_none_or(|m| m[*i]))
-        .map(|(_, p)| [p[0], p[1], p[2]])
-        .collect();
-    if pixels.is_empty() {
+    // Borrow the pixels when they are RGB8 already (a 4096² image is 48 MiB).
+    let rgb: Cow<RgbImage> = match img {
+        DynamicImage::ImageRgb8(buf) => Cow::Borrowed(buf),
+        _ => Cow::Owned(img.to_rgb8()),
+    };
+    let raw = rgb.as_raw().as_slice();
+    if opaque.is_some_and(|m| !m.iter().any(|&o| o)) {
         // Every pixel is transparent: any one colour will do.
         return Palette::new("generated", vec![[0; 3]]);
     }
-    if let Some(colors) = few_distinct(&pixels, n) {
+    if let Some(colors) = few_distinct(raw, opaque, n) {
         return Palette::new("generated", colors);
     }
-    let mut points = histogram(&pixels);
+    let mut points = histogram(raw, opaque);
     let mut centroids = median_cut(&mut points, n);
     if quantizer == Quantizer::KMeans {
         kmeans(&points, &mut centroids);
@@ -96,10 +95,14 @@ fn ordered(v: f32) -> i64 {
     (v as f64 * 1e9) as i64
 }
 
-/// The distinct colours in first-seen order, if there are at most `n`.
-fn few_distinct(pixels: &[[u8; 3]], n: usize) -> Option<Vec<[u8; 3]>> {
+/// The distinct colours of the kept pixels in first-seen order, if there are at most `n`.
+fn few_distinct(raw: &[u8], opaque: Option<&[bool]>, n: usize) -> Option<Vec<[u8; 3]>> {
     let mut seen = HashMap::new();
-    for &p in pixels {
+    for (i, p) in raw.chunks_exact(3).enumerate() {
+        if opaque.is_some_and(|m| !m[i]) {
+            continue;
+        }
+        let p = [p[0], p[1], p[2]];
         if !seen.contains_key(&p) {
             if seen.len() == n {
                 return None;
@@ -124,44 +127,62 @@ fn to_srgb8([l, a, b]: [f32; 3]) -> [u8; 3] {
     [lin.red, lin.green, lin.blue].map(|v| (srgb::encode(v.clamp(0.0, 1.0)) * 255.0).round() as u8)
 }
 
-/// Binned colours as weighted Oklab points, in bin order.
-fn histogram(pixels: &[[u8; 3]]) -> Vec<Point> {
+/// Pixels per histogram part: its u32 sums of the 2 low bits per channel cannot overflow.
+const PART_PIXELS: usize = 1 << 24;
+
+/// Binned colours (the kept pixels of packed RGB `raw`) as weighted Oklab points, in bin order.
+fn histogram(raw: &[u8], opaque: Option<&[bool]>) -> Vec<Point> {
     let bins = 1usize << (3 * BITS);
     let shift = 8 - BITS;
-    let key = |p: &[u8; 3]| {
-        ((p[0] >> shift) as usize) << (2 * BITS)
-            | ((p[1] >> shift) as usize) << BITS
-            | (p[2] >> shift) as usize
-    };
-    // One histogram per thread-sized chunk, then summed: [count, sum r, sum g, sum b].
-    let chunk = pixels.len().div_ceil(rayon::current_num_threads().max(1));
-    let parts: Vec<Vec<[u64; 4]>> = pixels
-        .par_chunks(chunk.max(1))
-        .map(|part| {
-            let mut h = vec![[0u64; 4]; bins];
-            for p in part {
-                let e = &mut h[key(p)];
+    let low = (1u8 << shift) - 1;
+    let pixels = raw.len() / 3;
+    // Parts of at most PART_PIXELS, at least one per thread; each bin holds the count and the
+    // sums of the bits below the bin's (so u32 suffices): [count, r, g, b].
+    let parts = pixels
+        .div_ceil(PART_PIXELS)
+        .max(rayon::current_num_threads());
+    let part_len = pixels.div_ceil(parts).max(1);
+    let partial: Vec<Vec<[u32; 4]>> = raw
+        .par_chunks(part_len * 3)
+        .enumerate()
+        .map(|(k, part)| {
+            let mut h = vec![[0u32; 4]; bins];
+            for (j, p) in part.chunks_exact(3).enumerate() {
+                if opaque.is_some_and(|m| !m[k * part_len + j]) {
+                    continue;
+                }
+                let key = ((p[0] >> shift) as usize) << (2 * BITS)
+                    | ((p[1] >> shift) as usize) << BITS
+                    | (p[2] >> shift) as usize;
+                let e = &mut h[key];
                 e[0] += 1;
-                e[1] += p[0] as u64;
-                e[2] += p[1] as u64;
-                e[3] += p[2] as u64;
+                e[1] += (p[0] & low) as u32;
+                e[2] += (p[1] & low) as u32;
+                e[3] += (p[2] & low) as u32;
             }
             h
         })
         .collect();
     let mut total = vec![[0u64; 4]; bins];
-    for part in parts {
+    for part in partial {
         for (t, p) in total.iter_mut().zip(part) {
             for c in 0..4 {
-                t[c] += p[c];
+                t[c] += p[c] as u64;
             }
         }
     }
     total
         .par_iter()
-        .filter(|e| e[0] > 0)
-        .map(|e| {
-            let mean = [1, 2, 3].map(|c| ((e[c] as f64 / e[0] as f64) as f32).clamp(0.0, 255.0));
+        .enumerate()
+        .filter(|(_, e)| e[0] > 0)
+        .map(|(key, e)| {
+            let base = [
+                key >> (2 * BITS),
+                key >> BITS & ((1 << BITS) - 1),
+                key & ((1 << BITS) - 1),
+            ];
+            let mean = [0, 1, 2]
+                .map(|c| ((base[c] << shift) as f64 + e[c + 1] as f64 / e[0] as f64) as f32);
             let [r, g, b] = mean.map(|v| srgb::decode(v / 255.0));
             let lab = Oklab::from_color_unclamped(LinSrgb::new(r, g, b));
             Point {
