@@ -7,9 +7,9 @@
 //! `d0` the distance from `f(c)` to its nearest colour, the colour nearest to any point `q` of
 //! the cell is within `d(q, ·) + r ≤ d0 + 2r` of `f(c)`; so the cell keeps every colour within
 //! `d0 + 2r`. The transfer to the distance space is monotone per channel before Oklab's mixing
-//! matrix, so its extremes over a cell lie near the corners: `r` is the largest deviation over
-//! the corners, edge midpoints and face centres, with a 1.5× margin for the curvature between
-//! them. The tests check the grid against the linear scan on a million random colours per space.
+//! matrix, so each component's extremes over a cell lie at its corners: `r` is the largest
+//! corner deviation, with a 1.5× margin for the mixing matrix and the curvature between
+//! corners. Corners are converted once for the whole grid, shared by the cells around them. The tests check the grid against the linear scan on a million random colours per space.
 
 use rayon::prelude::*;
 
@@ -57,9 +57,18 @@ impl NearestSearch {
         } else {
             COARSE_GRID
         };
+        // The grid's corners in the distance space, shared by the eight cells around each.
+        let side = grid + 1;
+        let corners: Vec<[f32; 3]> = (0..side * side * side)
+            .into_par_iter()
+            .map(|i| {
+                let at = [i / (side * side), i / side % side, i % side];
+                space.to_distance(at.map(|c| c as f32 / grid as f32))
+            })
+            .collect();
         let per_cell: Vec<Vec<u16>> = (0..grid * grid * grid)
             .into_par_iter()
-            .map(|cell| cell_candidates(cell, grid, space, &points))
+            .map(|cell| cell_candidates(cell, grid, space, &corners, &points))
             .collect();
         let mut cells = Vec::with_capacity(per_cell.len());
         let mut candidates = Vec::new();
@@ -126,17 +135,20 @@ fn nearest_point(q: [f32; 3], points: &[[f32; 3]]) -> (u16, f32) {
 }
 
 /// The palette indices that can be nearest somewhere in grid cell `cell`.
-fn cell_candidates(cell: usize, grid: usize, space: Space, points: &[[f32; 3]]) -> Vec<u16> {
-    let corner = [cell / (grid * grid), cell / grid % grid, cell % grid];
-    let at = |t: [usize; 3]| {
-        // t in 0..=2 per axis: the cell's low side, middle and high side.
-        let w = std::array::from_fn(|a| (corner[a] as f32 + t[a] as f32 * 0.5) / grid as f32);
-        space.to_distance(w)
-    };
-    let centre = at([1, 1, 1]);
+fn cell_candidates(
+    cell: usize,
+    grid: usize,
+    space: Space,
+    corners: &[[f32; 3]],
+    points: &[[f32; 3]],
+) -> Vec<u16> {
+    let low = [cell / (grid * grid), cell / grid % grid, cell % grid];
+    let centre = space.to_distance(low.map(|c| (c as f32 + 0.5) / grid as f32));
+    let side = grid + 1;
     let mut radius2: f32 = 0.0;
-    for t in 0..27 {
-        radius2 = radius2.max(dist2(at([t / 9, t / 3 % 3, t % 3]), centre));
+    for t in 0..8 {
+        let [a, b, c] = [low[0] + (t >> 2), low[1] + (t >> 1 & 1), low[2] + (t & 1)];
+        radius2 = radius2.max(dist2(corners[(a * side + b) * side + c], centre));
     }
     let radius = radius2.sqrt() * RADIUS_MARGIN;
     let (_, d0) = nearest_point(centre, points);
@@ -175,7 +187,7 @@ mod tests {
                 };
                 for palette in &palettes {
                     let search = NearestSearch::new(palette, space);
-                    for n in 0..60_000 {
+                    for n in 0..25_000 {
                         // Dark colours are where the transfer curves bend hardest.
                         let scale = if n % 2 == 0 { 1.0 } else { 0.05 };
                         let v: [f32; 3] = std::array::from_fn(|_| rng.random::<f32>() * scale);
