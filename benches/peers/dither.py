@@ -39,17 +39,12 @@ import tempfile
 import time
 from pathlib import Path
 
+# The same ImageMagick binary and memory policy as the yuv-invert comparison (this directory is on
+# sys.path when the script runs).
+from yuv_invert import CONVERT, POLICY
+
 REPO = Path(__file__).resolve().parents[2]
-CONVERT = "/usr/bin/convert"  # Debian's ImageMagick 6.
 PNGQUANT = "/usr/bin/pngquant"
-POLICY = """<?xml version="1.0" encoding="UTF-8"?>
-<policymap>
-  <policy domain="resource" name="memory" value="4GiB"/>
-  <policy domain="resource" name="map" value="8GiB"/>
-  <policy domain="resource" name="area" value="1GP"/>
-  <policy domain="resource" name="disk" value="16GiB"/>
-</policymap>
-"""
 PILLOW = """
 import sys
 from PIL import Image
