@@ -5,8 +5,10 @@ mod bench;
 mod common;
 mod compare;
 mod convolve;
+mod dither;
 mod filters;
 mod fov;
+mod palettes;
 mod pattern;
 mod project;
 mod resize;
@@ -56,6 +58,10 @@ enum Command {
     Project(Box<project::Args>),
     /// Ray-trace a course scene file (or, with no file, the built-in demo scene).
     Trace(trace::Args),
+    /// Reduce an image to a palette with error diffusion, ordered or noise dithering.
+    Dither(dither::Args),
+    /// List the built-in palettes with swatches; --plot draws them.
+    Palettes(palettes::Args),
 }
 
 /// Parse the command line and run the chosen subcommand.
@@ -83,5 +89,7 @@ pub fn run() -> anyhow::Result<ExitCode> {
         Command::Fov(args) => fov::run(args),
         Command::Project(args) => project::run(*args),
         Command::Trace(args) => trace::run(args),
+        Command::Dither(args) => dither::run(args),
+        Command::Palettes(args) => palettes::run(args),
     }
 }
