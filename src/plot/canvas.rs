@@ -27,6 +27,11 @@ impl Canvas {
         }
     }
 
+    /// A canvas to draw over an existing image.
+    pub fn from_image(img: RgbImage) -> Canvas {
+        Canvas { img }
+    }
+
     /// The drawing.
     pub fn into_image(self) -> RgbImage {
         self.img

@@ -18,9 +18,12 @@ use super::frame::Handedness;
 use super::window::{Axis, Extent, FieldOfView};
 use super::wire::Wireframe;
 use crate::color::srgb;
+use crate::plot;
 
 /// Pen width in pixels for edges.
 pub const LINE_WIDTH_PX: f64 = 1.5;
+/// Colour of the sheet's panel names.
+const LABEL: [u8; 3] = [90, 90, 90];
 /// Radius in pixels of a point marker.
 const POINT_RADIUS_PX: f64 = 2.5;
 /// Perspective edges are cut this fraction of their nearer end's distance in front of the eye
@@ -321,7 +324,19 @@ pub fn sheet(
             *px = Rgb([160, 160, 160]);
         }
     }
-    Ok(img)
+    // Each panel named in its top-left corner, at the largest font size whose longest name fits.
+    let longest = SHEET_VIEWS.iter().map(|n| n.len()).max().unwrap_or(1);
+    let scale = (1..=2)
+        .rev()
+        .find(|&s| plot::Canvas::text_width(&"m".repeat(longest), s) + 8 <= width)
+        .unwrap_or(1);
+    let mut labelled = plot::Canvas::from_image(img);
+    for (k, name) in SHEET_VIEWS.iter().enumerate() {
+        let k = k as u32;
+        let at = ((k % 3) * width + 4, (k / 3) * height + 4);
+        labelled.text(at, name, scale, LABEL);
+    }
+    Ok(labelled.into_image())
 }
 
 #[cfg(test)]
@@ -423,6 +438,12 @@ mod tests {
                 .filter(|&(x, y)| img.get_pixel(x, y).0 == [255, 0, 0])
                 .count();
             assert!(red >= 9, "panel {k}: {red}");
+            // Its name's first letter in the top-left corner (o, t, t, o, o, o, i, d, t).
+            let label = (x0 + 4..x0 + 8)
+                .flat_map(|x| (y0 + 4..y0 + 9).map(move |y| (x, y)))
+                .filter(|&(x, y)| img.get_pixel(x, y).0 == LABEL)
+                .count();
+            assert!(label >= 4, "panel {k}: {label}");
         }
     }
 }
