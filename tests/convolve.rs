@@ -4,28 +4,11 @@
 
 use image::{DynamicImage, ImageBuffer, Luma, Rgb, RgbImage, Rgba, RgbaImage};
 
-use crate::util::{Dir, open, stderr_of, toolkit};
+use crate::util::{Dir, noise, run_on, stderr_of, toolkit};
 
 /// Run `toolkit convolve IN out.png ARGS` on `img` and return the output image.
 fn convolved(img: &DynamicImage, args: &[&str]) -> DynamicImage {
-    let dir = Dir::new();
-    let input = dir.save("in.png", img);
-    let out = toolkit(&dir)
-        .args(["convolve", &input, "out.png"])
-        .args(args)
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{args:?}: {}", stderr_of(&out));
-    open(dir.path("out.png"))
-}
-
-/// Seeded noise bytes.
-fn noise(seed: u32) -> impl FnMut() -> [u8; 4] {
-    let mut state = seed;
-    move || {
-        state = state.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
-        state.to_le_bytes()
-    }
+    run_on("convolve", img, args)
 }
 
 /// The largest difference between two images' samples, as 16-bit levels.

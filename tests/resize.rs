@@ -3,19 +3,11 @@
 
 use image::{DynamicImage, Rgb, RgbImage, Rgba, RgbaImage};
 
-use crate::util::{Dir, open, stderr_of, toolkit};
+use crate::util::{Dir, open, run_on, stderr_of, toolkit};
 
 /// Run `toolkit resize IN out.png ARGS` on `img` and return the output image.
 fn resized(img: &DynamicImage, args: &[&str]) -> DynamicImage {
-    let dir = Dir::new();
-    let input = dir.save("in.png", img);
-    let out = toolkit(&dir)
-        .args(["resize", &input, "out.png"])
-        .args(args)
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{args:?}: {}", stderr_of(&out));
-    open(dir.path("out.png"))
+    run_on("resize", img, args)
 }
 
 fn size_of(img: &DynamicImage) -> (u32, u32) {

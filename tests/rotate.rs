@@ -7,28 +7,11 @@ use image::{
 use toolkit::metrics::psnr;
 use toolkit::pattern::{self, Pattern, PatternOptions};
 
-use crate::util::{Dir, open, stderr_of, toolkit};
+use crate::util::{Dir, noise, run_on, stderr_of, toolkit};
 
 /// Run `toolkit rotate IN out.png ARGS` on `img` and return the output image.
 fn rotated(img: &DynamicImage, args: &[&str]) -> DynamicImage {
-    let dir = Dir::new();
-    let input = dir.save("in.png", img);
-    let out = toolkit(&dir)
-        .args(["rotate", &input, "out.png"])
-        .args(args)
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{args:?}: {}", stderr_of(&out));
-    open(dir.path("out.png"))
-}
-
-/// Seeded noise bytes.
-fn noise(seed: u32) -> impl FnMut() -> [u8; 4] {
-    let mut state = seed;
-    move || {
-        state = state.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
-        state.to_le_bytes()
-    }
+    run_on("rotate", img, args)
 }
 
 /// Where output pixel `(x, y)`'s centre falls in a `src` image turned by `degrees` into `dst`:

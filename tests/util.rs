@@ -65,3 +65,30 @@ pub fn row_rgb8(pixels: &[[u8; 3]]) -> DynamicImage {
 pub fn stderr_of(out: &std::process::Output) -> String {
     String::from_utf8_lossy(&out.stderr).into_owned()
 }
+
+/// Run `toolkit SUBCOMMAND in.png out.png ARGS` on `img` in a fresh directory, assert success,
+/// and return the output image.
+pub fn run_on(subcommand: &str, img: &DynamicImage, args: &[&str]) -> DynamicImage {
+    let dir = Dir::new();
+    let input = dir.save("in.png", img);
+    let out = toolkit(&dir)
+        .args([subcommand, &input, "out.png"])
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{subcommand} {args:?}: {}",
+        stderr_of(&out)
+    );
+    open(dir.path("out.png"))
+}
+
+/// Seeded noise bytes (a linear congruential generator: fixed across platforms and versions).
+pub fn noise(seed: u32) -> impl FnMut() -> [u8; 4] {
+    let mut state = seed;
+    move || {
+        state = state.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+        state.to_le_bytes()
+    }
+}
