@@ -20,33 +20,14 @@
 use std::hint::black_box;
 
 use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
-use image::{DynamicImage, RgbImage};
+use image::DynamicImage;
 use toolkit::color::invert::{ClampMode, InvertOptions, Quantize, invert_image};
+use toolkit::pattern::photo_like;
 
 /// Side of the square input for the fast paths (the size the peers were measured at).
 const FULL: u32 = 4096;
 /// Side for the slow reference paths (`--truncate`, `--clamp preserve-hue`), so a run stays short.
 const SMALL: u32 = 1024;
-
-/// A photo-like RGB8 image: three smooth, differently oriented colour waves plus seeded grain.
-fn photo_like(side: u32) -> RgbImage {
-    let mut state = 0x9e37_79b9_7f4a_7c15u64;
-    let mut grain = move || {
-        // xorshift64*: deterministic, dependency-free grain in [-8, 8).
-        state ^= state >> 12;
-        state ^= state << 25;
-        state ^= state >> 27;
-        ((state.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 60) as f32) - 8.0
-    };
-    let s = side as f32;
-    RgbImage::from_fn(side, side, |x, y| {
-        let (u, v) = (x as f32 / s, y as f32 / s);
-        let r = 128.0 + 110.0 * (6.0 * u + 2.0 * v).sin();
-        let g = 128.0 + 100.0 * (5.0 * v - 3.0 * u).cos();
-        let b = 128.0 + 120.0 * (4.0 * (u + v)).sin();
-        image::Rgb([r, g, b].map(|c| (c + grain()).clamp(0.0, 255.0) as u8))
-    })
-}
 
 fn input(side: u32) -> DynamicImage {
     match std::env::var_os("TOOLKIT_BENCH_IMAGE") {

@@ -14,7 +14,7 @@
 
 use std::f64::consts::PI;
 
-use image::{DynamicImage, ImageBuffer, Rgb};
+use image::{DynamicImage, ImageBuffer, Rgb, RgbImage};
 use palette::{Hsv, IntoColor, LinSrgb, Srgb};
 use rayon::prelude::*;
 
@@ -205,6 +205,29 @@ pub fn render_reduced(
         DynamicImage::ImageRgb8(
             ImageBuffer::<Rgb<u8>, _>::from_raw(width, height, raw).expect("size matches"),
         )
+    })
+}
+
+/// A photo-like RGB8 test image of `side`²: three smooth, differently oriented colour waves plus
+/// seeded grain (±8 levels), so kernels meet varied colours, some out of gamut after a colour
+/// transform, and no two neighbouring pixels are alike. Deterministic: the built-in input of
+/// `toolkit bench` and the criterion benchmarks.
+pub fn photo_like(side: u32) -> RgbImage {
+    let mut state = 0x9e37_79b9_7f4a_7c15u64;
+    let mut grain = move || {
+        // xorshift64*: deterministic, dependency-free grain in [-8, 8).
+        state ^= state >> 12;
+        state ^= state << 25;
+        state ^= state >> 27;
+        ((state.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 60) as f32) - 8.0
+    };
+    let s = side as f32;
+    RgbImage::from_fn(side, side, |x, y| {
+        let (u, v) = (x as f32 / s, y as f32 / s);
+        let r = 128.0 + 110.0 * (6.0 * u + 2.0 * v).sin();
+        let g = 128.0 + 100.0 * (5.0 * v - 3.0 * u).cos();
+        let b = 128.0 + 120.0 * (4.0 * (u + v)).sin();
+        image::Rgb([r, g, b].map(|c| (c + grain()).clamp(0.0, 255.0) as u8))
     })
 }
 

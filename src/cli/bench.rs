@@ -7,9 +7,10 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use clap::{Subcommand, ValueEnum};
-use image::{DynamicImage, RgbImage};
+use image::DynamicImage;
 use serde::Serialize;
 use toolkit::color::invert::{self, ClampMode, ClampStats, InvertOptions, LumaMode, Quantize};
+use toolkit::pattern::photo_like;
 use toolkit::resample::{Colorspace, Filter, RotateOptions, rotate};
 
 use super::common::{InputOptions, print_json};
@@ -334,27 +335,6 @@ fn median(sorted: &[f64]) -> f64 {
     } else {
         (sorted[n / 2 - 1] + sorted[n / 2]) / 2.0
     }
-}
-
-/// A photo-like RGB8 image: three smooth, differently oriented colour waves plus seeded grain
-/// (the same generator as `benches/yuv.rs`).
-fn photo_like(side: u32) -> RgbImage {
-    let mut state = 0x9e37_79b9_7f4a_7c15u64;
-    let mut grain = move || {
-        // xorshift64*: deterministic, dependency-free grain in [-8, 8).
-        state ^= state >> 12;
-        state ^= state << 25;
-        state ^= state >> 27;
-        ((state.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 60) as f32) - 8.0
-    };
-    let s = side as f32;
-    RgbImage::from_fn(side, side, |x, y| {
-        let (u, v) = (x as f32 / s, y as f32 / s);
-        let r = 128.0 + 110.0 * (6.0 * u + 2.0 * v).sin();
-        let g = 128.0 + 100.0 * (5.0 * v - 3.0 * u).cos();
-        let b = 128.0 + 120.0 * (4.0 * (u + v)).sin();
-        image::Rgb([r, g, b].map(|c| (c + grain()).clamp(0.0, 255.0) as u8))
-    })
 }
 
 #[cfg(test)]
