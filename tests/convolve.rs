@@ -4,7 +4,7 @@
 
 use image::{DynamicImage, ImageBuffer, Luma, Rgb, RgbImage, Rgba, RgbaImage};
 
-use crate::util::{Dir, noise, run_on, stderr_of, toolkit};
+use crate::util::{Dir, assert_fails, noise, run_on};
 
 /// Run `toolkit convolve IN out.png ARGS` on `img` and return the output image.
 fn convolved(img: &DynamicImage, args: &[&str]) -> DynamicImage {
@@ -217,17 +217,7 @@ fn bad_arguments_are_clear_errors() {
         (&["--box", "1", "--gaussian", "1"], "cannot be used with"),
     ];
     for (args, message) in cases {
-        let out = toolkit(&dir)
-            .args(["convolve", &input, "out.png"])
-            .args(args)
-            .output()
-            .unwrap();
-        assert_eq!(out.status.code(), Some(2), "{args:?}");
-        assert!(
-            stderr_of(&out).contains(message),
-            "{args:?}: {}",
-            stderr_of(&out)
-        );
+        assert_fails(&dir, "convolve", &input, args, message);
     }
     assert_eq!(dir.names(), ["in.png"], "no output is written on error");
 }

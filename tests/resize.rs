@@ -3,7 +3,7 @@
 
 use image::{DynamicImage, Rgb, RgbImage, Rgba, RgbaImage};
 
-use crate::util::{Dir, open, run_on, stderr_of, toolkit};
+use crate::util::{Dir, assert_fails, open, run_on, stderr_of, toolkit};
 
 /// Run `toolkit resize IN out.png ARGS` on `img` and return the output image.
 fn resized(img: &DynamicImage, args: &[&str]) -> DynamicImage {
@@ -142,17 +142,7 @@ fn bad_arguments_are_clear_errors() {
         (&[], "the following required arguments were not provided"),
     ];
     for (args, message) in cases {
-        let out = toolkit(&dir)
-            .args(["resize", &input, "out.png"])
-            .args(args)
-            .output()
-            .unwrap();
-        assert_eq!(out.status.code(), Some(2), "{args:?}");
-        assert!(
-            stderr_of(&out).contains(message),
-            "{args:?}: {}",
-            stderr_of(&out)
-        );
+        assert_fails(&dir, "resize", &input, args, message);
     }
     let out = toolkit(&dir)
         .args(["resize", &input, "out.png", "--scale", "1e6"])

@@ -7,7 +7,7 @@ use image::{
 use toolkit::metrics::psnr;
 use toolkit::pattern::{self, Pattern, PatternOptions};
 
-use crate::util::{Dir, noise, run_on, stderr_of, toolkit};
+use crate::util::{Dir, assert_fails, noise, run_on, stderr_of, toolkit};
 
 /// Run `toolkit rotate IN out.png ARGS` on `img` and return the output image.
 fn rotated(img: &DynamicImage, args: &[&str]) -> DynamicImage {
@@ -250,17 +250,7 @@ fn bad_arguments_are_clear_errors() {
         (&[], "the following required arguments were not provided"),
     ];
     for (args, message) in cases {
-        let out = toolkit(&dir)
-            .args(["rotate", &input, "out.png"])
-            .args(args)
-            .output()
-            .unwrap();
-        assert_eq!(out.status.code(), Some(2), "{args:?}");
-        assert!(
-            stderr_of(&out).contains(message),
-            "{args:?}: {}",
-            stderr_of(&out)
-        );
+        assert_fails(&dir, "rotate", &input, args, message);
     }
     let strip = dir.save("strip.png", &RgbImage::new(3000, 1).into());
     let out = toolkit(&dir)

@@ -92,3 +92,16 @@ pub fn noise(seed: u32) -> impl FnMut() -> [u8; 4] {
         state.to_le_bytes()
     }
 }
+
+/// Run `toolkit SUBCOMMAND input out.png ARGS` in `dir` and assert that it fails with exit code 2
+/// and a standard error containing `message`.
+pub fn assert_fails(dir: &Dir, subcommand: &str, input: &str, args: &[&str], message: &str) {
+    let out = toolkit(dir)
+        .args([subcommand, input, "out.png"])
+        .args(args)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2), "{subcommand} {args:?}");
+    let err = stderr_of(&out);
+    assert!(err.contains(message), "{subcommand} {args:?}: {err}");
+}
