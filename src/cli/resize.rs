@@ -3,7 +3,7 @@
 use std::process::ExitCode;
 
 use clap::{ArgGroup, ValueEnum};
-use toolkit::resample::{self, Colorspace, Edge, Filter, Fit, ResizeOptions, SizeSpec};
+use toolkit::resample::{self, Colorspace, Edge, Filter, Fit, Precision, ResizeOptions, SizeSpec};
 
 use super::common::{InputOptions, OutputOptions, parse_size};
 use super::filters::parse_filter;
@@ -47,6 +47,9 @@ pub struct Args {
     /// Filter linear light (physically right) or the stored sRGB values.
     #[arg(long, value_enum, default_value_t = ColorspaceArg::Linear)]
     colorspace: ColorspaceArg,
+    /// Arithmetic for 8-bit grey and RGB images (others always use f32).
+    #[arg(long, value_enum, default_value_t = PrecisionArg::Fixed)]
+    precision: PrecisionArg,
     #[command(flatten)]
     input_options: InputOptions,
     #[command(flatten)]
@@ -81,6 +84,14 @@ enum ColorspaceArg {
     Linear,
     /// Filter the stored values.
     Srgb,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum PrecisionArg {
+    /// 14-bit fixed point: several times faster, within one level of f32.
+    Fixed,
+    /// f32 samples and weights, exactly rounded.
+    Float,
 }
 
 fn parse_pixels(s: &str) -> Result<u32, String> {
@@ -129,6 +140,10 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         colorspace: match args.colorspace {
             ColorspaceArg::Linear => Colorspace::Linear,
             ColorspaceArg::Srgb => Colorspace::Srgb,
+        },
+        precision: match args.precision {
+            PrecisionArg::Fixed => Precision::Fixed,
+            PrecisionArg::Float => Precision::Float,
         },
     };
     let out = resample::resize(&img, &opts)?;

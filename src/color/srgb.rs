@@ -14,6 +14,16 @@ pub fn encode(linear: f32) -> f32 {
     Srgb::<f32>::from_linear(LinSrgb::new(linear, 0.0, 0.0)).red
 }
 
+/// [`decode`] in f64, for tables whose entries must round exactly.
+pub fn decode64(encoded: f64) -> f64 {
+    Srgb::new(encoded, 0.0, 0.0).into_linear::<f64>().red
+}
+
+/// [`encode`] in f64, for tables whose entries must round exactly.
+pub fn encode64(linear: f64) -> f64 {
+    Srgb::<f64>::from_linear(LinSrgb::new(linear, 0.0, 0.0)).red
+}
+
 /// Linear value of each 8-bit sRGB level, computed once.
 pub fn decode_table_u8() -> &'static [f32; 256] {
     static TABLE: OnceLock<[f32; 256]> = OnceLock::new();

@@ -23,6 +23,7 @@ mod accuracy;
 mod convolve;
 mod edge;
 mod filter;
+mod fixed;
 mod layout;
 mod pass;
 mod pipeline;
@@ -42,7 +43,7 @@ pub use convolve::{
 pub use edge::Edge;
 pub use filter::{Filter, FilterError, Sigma};
 pub use plot::plot_kernels;
-pub use resize::{ResizeError, ResizeOptions, resize};
+pub use resize::{Precision, ResizeError, ResizeOptions, resize};
 pub use rotate::{
     Background, Canvas, DEFAULT_ROTATE_FILTER, RotateError, RotateOptions, rotate, rotated_size,
 };

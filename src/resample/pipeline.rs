@@ -85,7 +85,7 @@ pub(crate) fn run<S: Send, const C: usize, const B: usize>(
 }
 
 /// Rows per task for `rows` output rows, a multiple of `multiple`.
-fn task_rows(rows: usize, multiple: usize) -> usize {
+pub(crate) fn task_rows(rows: usize, multiple: usize) -> usize {
     let tasks = 4 * rayon::current_num_threads();
     rows.div_ceil(tasks)
         .next_multiple_of(multiple)
@@ -137,7 +137,7 @@ fn vertical_last<S: Send, const C: usize, const B: usize>(
         .enumerate()
         .for_each(|(t, chunk)| {
             let outputs = t * task..t * task + chunk.len() / stride;
-            let mut ring = Ring::<C>::new(y, outputs.clone(), width, 1, B);
+            let mut ring = Ring::new(y, outputs.clone(), width, 1, B, [0f32; C]);
             let mut h = x.map(Horizontal::<C, B>::new);
             let mut acc = vec![[0f32; C]; width];
             let mut rows = vec![[0f32; C]; x.map_or(0, |_| B * width)];
@@ -183,7 +183,14 @@ fn vertical_first<S: Send, const C: usize, const B: usize>(
         .enumerate()
         .for_each(|(t, chunk)| {
             let first = t * task;
-            let mut ring = Ring::<C>::new(y, first..first + chunk.len() / stride, src_w, B, B);
+            let mut ring = Ring::new(
+                y,
+                first..first + chunk.len() / stride,
+                src_w,
+                B,
+                B,
+                [0f32; C],
+            );
             let mut h = Horizontal::<C, B>::new(x);
             let mut acc = vec![[0f32; C]; src_w];
             let mut rows = vec![[0f32; C]; B * x.dst_len()];

@@ -22,6 +22,7 @@ use image::{DynamicImage, ImageBuffer, Pixel};
 
 use super::edge::Edge;
 use super::filter::Filter;
+use super::fixed;
 use super::pass::Rows;
 use super::pipeline::{self, Order, Passes};
 use super::size::Region;
@@ -43,6 +44,21 @@ pub struct ResizeOptions {
     pub edge: Edge,
     /// Filter linear light (default) or the stored sRGB values.
     pub colorspace: Colorspace,
+    /// The arithmetic of 8-bit grey and RGB images (others are always filtered in f32).
+    pub precision: Precision,
+}
+
+/// The arithmetic `resize` filters 8-bit grey and RGB images in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Precision {
+    /// 14-bit fixed point (`i16` samples and weights, `i32` sums): several times faster, within
+    /// one level of [`Precision::Float`] (the default). Images with alpha or more than 8 bits,
+    /// and kernels wider than 64 taps (shrinking more than about 10x), use f32 whatever this
+    /// says.
+    #[default]
+    Fixed,
+    /// f32 samples and weights with exact rounding, as for every other layout.
+    Float,
 }
 
 impl ResizeOptions {
@@ -56,6 +72,7 @@ impl ResizeOptions {
             filter: None,
             edge: Edge::Clamp,
             colorspace: Colorspace::Linear,
+            precision: Precision::Fixed,
         }
     }
 }
@@ -160,6 +177,7 @@ fn prepare<'a>(
         width: opts.width,
         height: opts.height,
         colorspace: opts.colorspace,
+        precision: opts.precision,
     };
     Ok((img, Some(plan)))
 }
@@ -171,6 +189,7 @@ struct Plan {
     width: u32,
     height: u32,
     colorspace: Colorspace,
+    precision: Precision,
 }
 
 /// Runs `plan` over `img` in the layout's own depth and channel count.
@@ -181,7 +200,10 @@ fn execute(img: &DynamicImage, plan: &Plan) -> DynamicImage {
     let cf = FloatCodec {
         colorspace: plan.colorspace,
     };
+    let fixed = plan.precision == Precision::Fixed && fixed::suits(&plan.passes);
     match img {
+        DynamicImage::ImageLuma8(b) if fixed => run_fixed::<_, 1>(b, plan).into(),
+        DynamicImage::ImageRgb8(b) if fixed => run_fixed::<_, 3>(b, plan).into(),
         DynamicImage::ImageLuma8(b) => run::<_, _, _, 1, 32>(b, &c8(), plan).into(),
         DynamicImage::ImageLumaA8(b) => run::<_, _, _, 2, 16>(b, &c8(), plan).into(),
         DynamicImage::ImageRgb8(b) => run::<_, _, _, 3, 8>(b, &c8(), plan).into(),
@@ -238,6 +260,26 @@ where
     let mut out = vec![S::default(); stride * plan.height as usize];
     let store = |row: &[[f32; C]], out: &mut [S]| codec.store_row(row, out);
     pipeline::run::<S, C, B>(&plan.passes, &source, &mut out, stride, &store);
+    ImageBuffer::from_raw(plan.width, plan.height, out).expect("sized by the plan")
+}
+
+/// Runs the plan over an 8-bit `C`-channel image in fixed point ([`super::fixed`]).
+fn run_fixed<P, const C: usize>(
+    img: &ImageBuffer<P, Vec<u8>>,
+    plan: &Plan,
+) -> ImageBuffer<P, Vec<u8>>
+where
+    P: Pixel<Subpixel = u8>,
+{
+    let stride = plan.width as usize * C;
+    let mut out = vec![0; stride * plan.height as usize];
+    fixed::run::<C>(
+        &plan.passes,
+        plan.colorspace,
+        img.as_raw(),
+        img.width() as usize,
+        &mut out,
+    );
     ImageBuffer::from_raw(plan.width, plan.height, out).expect("sized by the plan")
 }
 

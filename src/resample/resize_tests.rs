@@ -270,6 +270,7 @@ fn both_pass_orders_agree() {
                         width: w,
                         height: h,
                         colorspace: Colorspace::Linear,
+                        precision: Precision::Float,
                     };
                     execute(&img, &plan).into_bytes()
                 })
@@ -336,4 +337,64 @@ fn bad_requests_are_errors_that_say_what_was_expected() {
         "source region 4x3 at (1, 0) is not inside the 4x3 image: expected a non-empty \
          rectangle within it"
     );
+}
+
+#[test]
+fn fixed_point_stays_within_one_level_of_f32() {
+    let rgb: DynamicImage = DynamicImage::ImageRgba8(noise(203, 171, 11))
+        .to_rgb8()
+        .into();
+    let grey: DynamicImage = rgb.to_luma8().into();
+    let (mut samples, mut differ) = (0usize, 0usize);
+    for img in [&rgb, &grey] {
+        for colorspace in [Colorspace::Linear, Colorspace::Srgb] {
+            for edge in [Edge::Clamp, Edge::Reflect, Edge::Wrap] {
+                for filter in [Filter::Lanczos3, Filter::CatmullRom, Filter::Box] {
+                    // Shrinking 4x, enlarging 3x, mixed axes, one axis only.
+                    for (w, h) in [(51, 43), (609, 513), (60, 400), (203, 50), (77, 171)] {
+                        let at = |precision| {
+                            let o = ResizeOptions {
+                                edge,
+                                colorspace,
+                                precision,
+                                ..opts(w, h, filter)
+                            };
+                            resize(img, &o).unwrap().into_bytes()
+                        };
+                        let (fixed, float) = (at(Precision::Fixed), at(Precision::Float));
+                        for (a, b) in fixed.iter().zip(&float) {
+                            assert!(
+                                a.abs_diff(*b) <= 1,
+                                "{filter} {edge} {colorspace:?} {w}x{h}"
+                            );
+                            differ += usize::from(a != b);
+                        }
+                        samples += fixed.len();
+                    }
+                }
+            }
+        }
+    }
+    // One level apart where the exact value is within rounding noise of a half level.
+    assert!(
+        differ * 100 < samples,
+        "{differ} of {samples} samples differ"
+    );
+}
+
+#[test]
+fn fixed_point_is_used_only_where_it_is_within_a_level() {
+    let axis = |src, dst| AxisWeights::new(Filter::Lanczos3, Edge::Clamp, src, dst);
+    assert!(fixed::suits(&Passes::Both(
+        axis(4096, 1024),
+        axis(4096, 1024),
+        Order::HorizontalFirst
+    )));
+    assert!(fixed::suits(&Passes::Vertical(axis(1000, 100))));
+    assert!(!fixed::suits(&Passes::Horizontal(axis(10000, 1))));
+    assert!(!fixed::suits(&Passes::Both(
+        axis(100, 100),
+        axis(2000, 100),
+        Order::VerticalFirst
+    )));
 }

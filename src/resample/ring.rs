@@ -16,9 +16,10 @@ use std::ops::Range;
 
 use super::weights::AxisWeights;
 
-/// The source rows of one task's outputs, with the slots that hold them.
+/// The source rows of one task's outputs, with the slots that hold them: rows of `width`
+/// elements `T` (f32 pixels for the float passes, `i16` samples for the fixed-point ones).
 #[derive(Debug)]
-pub(crate) struct Ring<const C: usize> {
+pub(crate) struct Ring<T> {
     width: usize,
     /// The source rows the task reads, ascending.
     needed: Vec<usize>,
@@ -28,21 +29,22 @@ pub(crate) struct Ring<const C: usize> {
     spans: Vec<(usize, usize)>,
     first_output: usize,
     capacity: usize,
-    slots: Vec<[f32; C]>,
+    slots: Vec<T>,
     /// `needed[..ready]` have been produced.
     ready: usize,
 }
 
-impl<const C: usize> Ring<C> {
+impl<T: Copy> Ring<T> {
     /// The ring for `outputs` of the table `weights`, rows of `width` pixels, produced `band`
-    /// at a time, with `group` consecutive outputs read together.
+    /// at a time, with `group` consecutive outputs read together; slots start as `blank`.
     pub(crate) fn new(
         weights: &AxisWeights,
         outputs: Range<usize>,
         width: usize,
         group: usize,
         band: usize,
-    ) -> Ring<C> {
+        blank: T,
+    ) -> Ring<T> {
         // The first and last source row with a non-zero weight, if any (a transparent edge can
         // leave an output nothing).
         let reach = |o: usize| {
@@ -91,7 +93,7 @@ impl<const C: usize> Ring<C> {
         Ring {
             width,
             first_output: outputs.start,
-            slots: vec![[0.0; C]; capacity * width],
+            slots: vec![blank; capacity * width],
             needed,
             index_of,
             spans,
@@ -120,7 +122,7 @@ impl<const C: usize> Ring<C> {
     }
 
     /// The slot that holds position `j`, to produce it.
-    pub(crate) fn slot_mut(&mut self, j: usize) -> &mut [[f32; C]] {
+    pub(crate) fn slot_mut(&mut self, j: usize) -> &mut [T] {
         let start = (j % self.capacity) * self.width;
         &mut self.slots[start..start + self.width]
     }
@@ -131,7 +133,7 @@ impl<const C: usize> Ring<C> {
     }
 
     /// Source row `r`, which must be one the task needs and already produced.
-    pub(crate) fn row(&self, r: usize) -> &[[f32; C]] {
+    pub(crate) fn row(&self, r: usize) -> &[T] {
         let j = self.index_of[r - self.needed[0]];
         debug_assert!(j < self.ready, "row {r} read before it was produced");
         let start = (j % self.capacity) * self.width;

@@ -1,0 +1,218 @@
+//! The vector forms of [`super::kernel`]'s loops, with AVX-512 intrinsics: the crate's only
+//! `unsafe` code (as tiny-skia keeps its own in `wide/`).
+//!
+//! Why intrinsics: the speed of this path is two instructions LLVM does not reach from scalar
+//! code, `vpdpwssd` (a multiply of 16-bit pairs added into 32-bit lanes: 32 taps per
+//! instruction) and the 16/8-bit permutes `vpermw`/`vpermi2b`.
+//!
+//! Safety rests on two things, both local to each function: the public wrappers run the
+//! `#[target_feature]` bodies only after [`available`] saw the features, and every load and
+//! store is bounded by slice lengths asserted at the top (or masked to the slice's end).
+//! [`super::kernel`]'s tests compare every function with its portable reference.
+
+#![allow(unsafe_code)]
+
+#[cfg(target_arch = "x86_64")]
+use std::arch::x86_64::*;
+
+use super::kernel::{Horizontal, PAD};
+use super::table::SHIFT;
+
+/// Whether the CPU has what these forms use.
+pub(super) fn available() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        is_x86_feature_detected!("avx512f")
+            && is_x86_feature_detected!("avx512bw")
+            && is_x86_feature_detected!("avx512vnni")
+            && is_x86_feature_detected!("avx512vbmi")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    false
+}
+
+/// [`super::kernel::decode`]; only called when [`available`].
+pub(super) fn decode(table: &[i16; 256], src: &[u8], out: &mut [i16]) {
+    assert!(available() && src.len() == out.len());
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: the features were checked; lengths are equal (asserted).
+    unsafe {
+        decode_avx512(table, src, out)
+    }
+}
+
+/// [`super::kernel::vertical`] on taps packed in pairs; only called when [`available`].
+pub(super) fn vertical(pairs: &[(i32, &[i16], &[i16])], out: &mut [i16]) {
+    assert!(available());
+    assert!(
+        pairs
+            .iter()
+            .all(|(_, a, b)| a.len() >= out.len() && b.len() >= out.len())
+    );
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: the features were checked; every row covers `out` (asserted).
+    unsafe {
+        vertical_avx512(pairs, out)
+    }
+}
+
+/// [`Horizontal::filter`]; only called when [`available`].
+pub(super) fn horizontal<const C: usize>(h: &Horizontal<C>, src: &[i16], out: &mut [i16]) {
+    assert!(available());
+    assert!(src.len() >= h.axis().src_len() * C + PAD);
+    assert_eq!(out.len(), h.axis().dst_len() * C);
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: the features were checked; a group's load starts at a pixel inside the row and
+    // reads 32 samples, which the padding covers (asserted).
+    unsafe {
+        horizontal_avx512(h, src, out)
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512bw,avx512vbmi")]
+unsafe fn decode_avx512(table: &[i16; 256], src: &[u8], out: &mut [i16]) {
+    // The table's low and high bytes, 64 entries per register.
+    let bytes = |high: bool| -> [[u8; 64]; 4] {
+        std::array::from_fn(|r| {
+            std::array::from_fn(|i| {
+                let v = table[r * 64 + i] as u16;
+                if high { (v >> 8) as u8 } else { v as u8 }
+            })
+        })
+    };
+    let (lo, hi) = (bytes(false), bytes(true));
+    // SAFETY (all loads and stores below): `x + 64 <= n` bounds every access; the tables are
+    // 64-byte arrays.
+    unsafe {
+        let load = |t: &[u8; 64]| _mm512_loadu_si512(t.as_ptr().cast());
+        let lo = lo.map(|t| load(&t));
+        let hi = hi.map(|t| load(&t));
+        let first = _mm512_setr_epi64(0, 1, 8, 9, 2, 3, 10, 11);
+        let second = _mm512_setr_epi64(4, 5, 12, 13, 6, 7, 14, 15);
+        let n = src.len();
+        let mut x = 0;
+        while x + 64 <= n {
+            let v = _mm512_loadu_si512(src.as_ptr().add(x).cast());
+            let top = _mm512_movepi8_mask(v);
+            let pick = |t: &[__m512i; 4]| {
+                let a = _mm512_permutex2var_epi8(t[0], v, t[1]);
+                let b = _mm512_permutex2var_epi8(t[2], v, t[3]);
+                _mm512_mask_blend_epi8(top, a, b)
+            };
+            let (l, h) = (pick(&lo), pick(&hi));
+            let (w0, w1) = (_mm512_unpacklo_epi8(l, h), _mm512_unpackhi_epi8(l, h));
+            let dst = out.as_mut_ptr().add(x);
+            _mm512_storeu_si512(dst.cast(), _mm512_permutex2var_epi64(w0, first, w1));
+            _mm512_storeu_si512(
+                dst.add(32).cast(),
+                _mm512_permutex2var_epi64(w0, second, w1),
+            );
+            x += 64;
+        }
+        for (o, &s) in out[x..].iter_mut().zip(&src[x..]) {
+            *o = table[usize::from(s)];
+        }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512bw,avx512vnni")]
+unsafe fn vertical_avx512(pairs: &[(i32, &[i16], &[i16])], out: &mut [i16]) {
+    let n = out.len();
+    let round = _mm512_set1_epi32(1 << (SHIFT - 1));
+    let pack = |lo: __m512i, hi: __m512i| {
+        _mm512_packs_epi32(
+            _mm512_srai_epi32::<{ SHIFT }>(lo),
+            _mm512_srai_epi32::<{ SHIFT }>(hi),
+        )
+    };
+    // SAFETY (all loads and stores below): full loads and stores stay below `x + 64 <= n` or
+    // `x + 32 <= n`; the last chunk is masked to `n`, and every row is at least `n` long.
+    unsafe {
+        let mut x = 0;
+        // 64 samples at a time: four independent accumulator chains.
+        while x + 64 <= n {
+            let (mut a0, mut a1, mut a2, mut a3) = (round, round, round, round);
+            for &(w, r0, r1) in pairs {
+                let w = _mm512_set1_epi32(w);
+                let (p0, p1) = (r0.as_ptr().add(x), r1.as_ptr().add(x));
+                let (u0, v0) = (_mm512_loadu_si512(p0.cast()), _mm512_loadu_si512(p1.cast()));
+                let (u1, v1) = (
+                    _mm512_loadu_si512(p0.add(32).cast()),
+                    _mm512_loadu_si512(p1.add(32).cast()),
+                );
+                a0 = _mm512_dpwssd_epi32(a0, _mm512_unpacklo_epi16(u0, v0), w);
+                a1 = _mm512_dpwssd_epi32(a1, _mm512_unpackhi_epi16(u0, v0), w);
+                a2 = _mm512_dpwssd_epi32(a2, _mm512_unpacklo_epi16(u1, v1), w);
+                a3 = _mm512_dpwssd_epi32(a3, _mm512_unpackhi_epi16(u1, v1), w);
+            }
+            let dst = out.as_mut_ptr().add(x);
+            _mm512_storeu_si512(dst.cast(), pack(a0, a1));
+            _mm512_storeu_si512(dst.add(32).cast(), pack(a2, a3));
+            x += 64;
+        }
+        while x < n {
+            let left = n - x;
+            let mask: __mmask32 = if left >= 32 { !0 } else { (1u32 << left) - 1 };
+            let (mut lo, mut hi) = (round, round);
+            for &(w, r0, r1) in pairs {
+                let w = _mm512_set1_epi32(w);
+                let u = _mm512_maskz_loadu_epi16(mask, r0.as_ptr().add(x));
+                let v = _mm512_maskz_loadu_epi16(mask, r1.as_ptr().add(x));
+                lo = _mm512_dpwssd_epi32(lo, _mm512_unpacklo_epi16(u, v), w);
+                hi = _mm512_dpwssd_epi32(hi, _mm512_unpackhi_epi16(u, v), w);
+            }
+            _mm512_mask_storeu_epi16(out.as_mut_ptr().add(x), mask, pack(lo, hi));
+            x += 32;
+        }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512bw,avx512vnni")]
+unsafe fn horizontal_avx512<const C: usize>(h: &Horizontal<C>, src: &[i16], out: &mut [i16]) {
+    let taps = Horizontal::<C>::TAPS;
+    // SAFETY (all loads below): the permute and weight registers are 32-sample arrays; a group
+    // starts at a pixel of the row (the table reads only inside it) and its 32 samples end
+    // within the padding.
+    unsafe {
+        let permute = _mm512_loadu_si512(h.permute.as_ptr().cast());
+        let round = _mm_set1_epi32(1 << (SHIFT - 1));
+        for (o, px) in out.chunks_exact_mut(C).enumerate() {
+            let first = h.first(o);
+            let mut acc = _mm512_setzero_si512();
+            for (g, w) in h.weights[h.offsets[o]..h.offsets[o + 1]].iter().enumerate() {
+                let v = _mm512_loadu_si512(src.as_ptr().add((first + g * taps) * C).cast());
+                let v = _mm512_permutexvar_epi16(permute, v);
+                acc = _mm512_dpwssd_epi32(acc, v, _mm512_loadu_si512(w.as_ptr().cast()));
+            }
+            if C == 1 {
+                let sum = _mm512_reduce_add_epi32(acc);
+                let v = _mm_cvtsi128_si32(_mm_packs_epi32(
+                    _mm_srai_epi32::<{ SHIFT as i32 }>(_mm_add_epi32(
+                        _mm_cvtsi32_si128(sum),
+                        round,
+                    )),
+                    round,
+                ));
+                px[0] = v as i16;
+            } else {
+                // Lane quadruples (R, G, B, unused) of the four pairs, summed.
+                let half = _mm256_add_epi32(
+                    _mm512_castsi512_si256(acc),
+                    _mm512_extracti64x4_epi64::<1>(acc),
+                );
+                let quarter = _mm_add_epi32(
+                    _mm256_castsi256_si128(half),
+                    _mm256_extracti128_si256::<1>(half),
+                );
+                let r = _mm_srai_epi32::<{ SHIFT as i32 }>(_mm_add_epi32(quarter, round));
+                let bits = _mm_cvtsi128_si64(_mm_packs_epi32(r, r)) as u64;
+                for (c, v) in px.iter_mut().enumerate() {
+                    *v = (bits >> (16 * c)) as i16;
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,287 @@
+//! The three loops of the fixed-point path, each as a portable reference and, where the CPU has
+//! AVX-512 (BW, VNNI, VBMI), as the vector form in [`super::avx512`], chosen once at run time.
+//!
+//! Integer sums do not depend on the order of the additions, so the two forms give the same
+//! bits (tests compare them on random rows and every table shape): the reference is what the
+//! vector code is checked against, and what runs on other CPUs.
+//!
+//! * [`decode`]: stored levels → working samples through the 256-entry table.
+//! * [`vertical`]: `out[x] = Σ w_k · row_k[x]`, rounded: whole contiguous rows.
+//! * [`Horizontal`]: `out[o][c] = Σ w_k · src[first_o + k][c]`, rounded, for 1- and 3-channel
+//!   rows.
+//!
+//! Rounding is half up, `(Σ + 2^13) >> 14`, saturated to `i16` (what the vector pack does).
+
+use std::sync::OnceLock;
+
+use super::avx512;
+use super::table::{FixedAxis, SHIFT};
+
+/// Samples past the end of a row the horizontal pass may read: its vector loads take 32
+/// samples from a group's first pixel. They are multiplied by zero weights.
+pub(crate) const PAD: usize = 32;
+
+/// Whether this CPU runs the vector forms.
+pub(crate) fn vectorised() -> bool {
+    static AVAILABLE: OnceLock<bool> = OnceLock::new();
+    *AVAILABLE.get_or_init(avx512::available)
+}
+
+/// `Σ` rounded and saturated as the passes store it.
+fn round(sum: i32) -> i16 {
+    ((sum + (1 << (SHIFT - 1))) >> SHIFT).clamp(i32::from(i16::MIN), i32::from(i16::MAX)) as i16
+}
+
+/// Working samples of the stored levels `src` into `out` (same length).
+pub(crate) fn decode(table: &[i16; 256], src: &[u8], out: &mut [i16]) {
+    assert_eq!(src.len(), out.len(), "one sample per level");
+    if vectorised() {
+        avx512::decode(table, src, out);
+    } else {
+        decode_reference(table, src, out);
+    }
+}
+
+fn decode_reference(table: &[i16; 256], src: &[u8], out: &mut [i16]) {
+    for (o, &s) in out.iter_mut().zip(src) {
+        *o = table[usize::from(s)];
+    }
+}
+
+/// One output row of the vertical pass from `(weight, row)` taps: rows at least `out.len()`
+/// long. Zero weights are skipped.
+pub(crate) fn vertical(taps: &[(i16, &[i16])], out: &mut [i16]) {
+    let taps: Vec<(i16, &[i16])> = taps.iter().copied().filter(|&(w, _)| w != 0).collect();
+    assert!(
+        taps.iter().all(|(_, row)| row.len() >= out.len()),
+        "every row covers the output"
+    );
+    if vectorised() && !taps.is_empty() {
+        // Taps in pairs, the weights of a pair packed into one i32 (low half: first row); an
+        // odd tap pairs with itself at weight 0.
+        let pairs: Vec<(i32, &[i16], &[i16])> = taps
+            .chunks(2)
+            .map(|p| {
+                let (w0, r0) = p[0];
+                let (w1, r1) = p.get(1).copied().unwrap_or((0, r0));
+                ((i32::from(w1) << 16) | i32::from(w0 as u16), r0, r1)
+            })
+            .collect();
+        avx512::vertical(&pairs, out);
+    } else {
+        vertical_reference(&taps, out);
+    }
+}
+
+fn vertical_reference(taps: &[(i16, &[i16])], out: &mut [i16]) {
+    for (x, o) in out.iter_mut().enumerate() {
+        let sum: i32 = taps
+            .iter()
+            .map(|&(w, row)| i32::from(w) * i32::from(row[x]))
+            .sum();
+        *o = round(sum);
+    }
+}
+
+/// The horizontal pass of one axis for `C`-channel rows (`C` = 1 or 3), its weights also laid
+/// out for the vector form.
+///
+/// The vector form multiplies pairs of neighbouring taps (`vpdpwssd`): a group of taps fills
+/// one 512-bit register of 32 samples, permuted so that each 32-bit lane holds the two taps of
+/// one channel. For RGB a lane quadruple is (R, G, B, unused) of one tap pair, four pairs (8
+/// taps) per group; for grey, 16 pairs (32 taps). `groups[o]` holds output `o`'s weight
+/// registers in that order, zero where a lane is unused or past the last tap.
+#[derive(Debug)]
+pub(crate) struct Horizontal<const C: usize> {
+    axis: FixedAxis,
+    /// Output `o`'s weight registers: `weights[offsets[o]..offsets[o + 1]]`.
+    pub(super) offsets: Vec<usize>,
+    pub(super) weights: Vec<[i16; 32]>,
+    /// Which sample (from the group's first pixel) each of the 32 lanes takes.
+    pub(super) permute: [i16; 32],
+}
+
+impl<const C: usize> Horizontal<C> {
+    /// Channels sharing a lane quadruple: 4 for RGB (one lane unused), 1 for grey.
+    const SLOTS: usize = if C == 1 { 1 } else { 4 };
+    /// Taps per group: two per 32-bit lane.
+    pub(super) const TAPS: usize = 2 * 16 / Self::SLOTS;
+
+    /// The pass for `axis`.
+    pub(crate) fn new(axis: FixedAxis) -> Horizontal<C> {
+        assert!(C == 1 || C == 3, "grey or RGB rows");
+        let lane = |j: usize| {
+            let (slot, half) = (j / 2, j % 2);
+            let (pair, channel) = (slot / Self::SLOTS, slot % Self::SLOTS);
+            (2 * pair + half, channel)
+        };
+        let permute = std::array::from_fn(|j| {
+            let (tap, channel) = lane(j);
+            if channel < C {
+                (tap * C + channel) as i16
+            } else {
+                0
+            }
+        });
+        let mut offsets = vec![0];
+        let mut weights = Vec::new();
+        for o in 0..axis.dst_len() {
+            let (_, w) = axis.taps(o);
+            for group in 0..w.len().div_ceil(Self::TAPS) {
+                weights.push(std::array::from_fn(|j| {
+                    let (tap, channel) = lane(j);
+                    let k = group * Self::TAPS + tap;
+                    if channel < C {
+                        w.get(k).copied().unwrap_or(0)
+                    } else {
+                        0
+                    }
+                }));
+            }
+            offsets.push(weights.len());
+        }
+        Horizontal {
+            axis,
+            offsets,
+            weights,
+            permute,
+        }
+    }
+
+    /// The fixed-point table.
+    pub(crate) fn axis(&self) -> &FixedAxis {
+        &self.axis
+    }
+
+    /// Filters `src` (`src_len · C` samples followed by at least [`PAD`] readable ones) into
+    /// `out` (`dst_len · C` samples).
+    pub(crate) fn filter(&self, src: &[i16], out: &mut [i16]) {
+        assert!(
+            src.len() >= self.axis.src_len() * C + PAD,
+            "a padded source row"
+        );
+        assert_eq!(out.len(), self.axis.dst_len() * C, "one output row");
+        if vectorised() {
+            avx512::horizontal(self, src, out);
+        } else {
+            self.filter_reference(src, out);
+        }
+    }
+
+    /// The first source pixel of output `o`.
+    pub(super) fn first(&self, o: usize) -> usize {
+        self.axis.taps(o).0
+    }
+
+    fn filter_reference(&self, src: &[i16], out: &mut [i16]) {
+        for (o, px) in out.chunks_exact_mut(C).enumerate() {
+            let (first, w) = self.axis.taps(o);
+            for (c, v) in px.iter_mut().enumerate() {
+                let sum: i32 = w
+                    .iter()
+                    .enumerate()
+                    .map(|(k, &w)| i32::from(w) * i32::from(src[(first + k) * C + c]))
+                    .sum();
+                *v = round(sum);
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::super::edge::Edge;
+    use super::super::super::filter::Filter;
+    use super::super::super::weights::AxisWeights;
+    use super::*;
+
+    /// Seeded samples over the whole working range, ringing included.
+    fn samples(n: usize, seed: u64) -> Vec<i16> {
+        let mut s = seed;
+        (0..n)
+            .map(|_| {
+                s ^= s << 13;
+                s ^= s >> 7;
+                s ^= s << 17;
+                (s % 26000) as i16 - 3000
+            })
+            .collect()
+    }
+
+    #[test]
+    fn decode_forms_agree_on_every_level() {
+        let table: [i16; 256] = std::array::from_fn(|k| (k as i16 - 100) * 97);
+        let src: Vec<u8> = (0..1000).map(|i| (i * 37 % 256) as u8).collect();
+        let mut fast = vec![0; src.len()];
+        let mut reference = vec![0; src.len()];
+        decode(&table, &src, &mut fast);
+        decode_reference(&table, &src, &mut reference);
+        assert_eq!(fast, reference);
+    }
+
+    #[test]
+    fn vertical_forms_agree() {
+        for taps in [1, 2, 5, 12, 25] {
+            for width in [1, 31, 32, 33, 64, 100, 3 * 1024 + 7] {
+                let rows: Vec<Vec<i16>> = (0..taps)
+                    .map(|k| samples(width, 7 + k as u64 * 131))
+                    .collect();
+                let weights = samples(taps, 99);
+                let t: Vec<(i16, &[i16])> = weights
+                    .iter()
+                    .map(|&w| w / 16)
+                    .zip(rows.iter().map(|r| r.as_slice()))
+                    .collect();
+                let mut fast = vec![0; width];
+                let mut reference = vec![0; width];
+                vertical(&t, &mut fast);
+                vertical_reference(&t, &mut reference);
+                assert_eq!(fast, reference, "{taps} taps, width {width}");
+            }
+        }
+    }
+
+    fn horizontal_agrees<const C: usize>() {
+        for filter in [
+            Filter::Box,
+            Filter::Mitchell,
+            Filter::Lanczos3,
+            Filter::Lanczos4,
+        ] {
+            for (src, dst) in [
+                (4096, 1024),
+                (1024, 4096),
+                (7, 3),
+                (3, 7),
+                (1000, 1),
+                (1, 9),
+            ] {
+                let axis = FixedAxis::new(&AxisWeights::new(filter, Edge::Clamp, src, dst));
+                let h = Horizontal::<C>::new(axis);
+                let mut row = samples(src * C, src as u64);
+                row.extend([i16::MAX; PAD]);
+                let mut fast = vec![0; dst * C];
+                let mut reference = vec![0; dst * C];
+                h.filter(&row, &mut fast);
+                h.filter_reference(&row, &mut reference);
+                assert_eq!(fast, reference, "{filter:?} {src}->{dst}, {C} channels");
+            }
+        }
+    }
+
+    #[test]
+    fn horizontal_forms_agree_for_grey_and_rgb() {
+        horizontal_agrees::<1>();
+        horizontal_agrees::<3>();
+    }
+
+    #[test]
+    fn rounding_is_half_up_and_saturates() {
+        assert_eq!(round(8192), 1);
+        assert_eq!(round(8191), 0);
+        assert_eq!(round(-8192), 0);
+        assert_eq!(round(-8193), -1);
+        assert_eq!(round(i32::MAX / 2), i16::MAX);
+        assert_eq!(round(i32::MIN / 2), i16::MIN);
+    }
+}

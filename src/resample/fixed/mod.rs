@@ -1,0 +1,199 @@
+//! `resize`'s fixed-point path for 8-bit grey and RGB images (no alpha to premultiply): samples
+//! as `i16` with 14 fraction bits, weights as `i16` summing to exactly `2^14`, sums in `i32`.
+//!
+//! Why a second path: the f32 one spends its time converting and spreading floats (a 4096² →
+//! 1024² shrink is 2.3x slower than `fast_image_resize`'s 16-bit fixed point). Here a pair of
+//! taps of 16 channels is one `vpdpwssd`, decoding is two byte permutes per 64 levels, and the
+//! rows stay half the size. The error this costs is measured (`toolkit tradeoff precision`
+//! for resize, and tests): the outputs differ from the f32 path's by at most one level.
+//!
+//! The data path is the float one's (`pipeline.rs`): tasks of consecutive output rows, rows
+//! streaming through a [`Ring`], one order of passes chosen by an estimate of its cost. The
+//! estimate differs: a vertical tap here costs a tenth of a horizontal one (the horizontal
+//! pass reduces each output's register to its channels), so shrinking filters the rows first.
+
+mod avx512;
+mod kernel;
+mod table;
+
+use rayon::prelude::*;
+
+use super::pipeline::{Passes, task_rows};
+use super::ring::Ring;
+use super::transfer::Colorspace;
+use super::weights::AxisWeights;
+use kernel::{Horizontal, PAD};
+use table::{Codec8, FixedAxis};
+
+/// The most taps an output may have for the fixed-point path. Each weight is within `2^-14`
+/// of its exact value, so an output's error is at most `taps · 2^-14` of full scale: 64 taps
+/// (Lanczos 3 shrinking 10x, a box 64x) keep that within one level. Wider tables (a 10000:1
+/// shrink has 60001 taps per output) go through f32.
+const MAX_TAPS: usize = 64;
+
+/// Whether `passes` suit the fixed-point path (see [`MAX_TAPS`]).
+pub(crate) fn suits(passes: &Passes) -> bool {
+    let narrow = |t: &AxisWeights| t.iter().all(|taps| taps.weights.len() <= MAX_TAPS);
+    match passes {
+        Passes::Horizontal(x) | Passes::Vertical(x) => narrow(x),
+        Passes::Both(x, y, _) => narrow(x) && narrow(y),
+    }
+}
+
+/// Resizes `src`, `C`-channel rows (`C` = 1 or 3) of `src_w` pixels, as `passes` say, into
+/// `out` (`dst_w · C` samples per row).
+pub(crate) fn run<const C: usize>(
+    passes: &Passes,
+    colorspace: Colorspace,
+    src: &[u8],
+    src_w: usize,
+    out: &mut [u8],
+) {
+    let codec = Codec8::new(colorspace);
+    let job = Job::<C> {
+        codec: &codec,
+        src,
+        src_w,
+    };
+    match passes {
+        Passes::Horizontal(x) => job.horizontal_only(&Horizontal::new(FixedAxis::new(x)), out),
+        Passes::Vertical(y) => job.vertical(None, y, out),
+        Passes::Both(x, y, _) => {
+            let h = Horizontal::new(FixedAxis::new(x));
+            let fy = FixedAxis::new(y);
+            if vertical_first(&h, &fy, src_w) {
+                job.vertical_first(&h, y, &fy, out);
+            } else {
+                job.vertical(Some(&h), y, out);
+            }
+        }
+    }
+}
+
+/// Whether filtering the columns first costs less: estimated vector operations, a horizontal
+/// output costing three per register of taps plus eight to reduce and store it, a vertical tap
+/// pair three per 32 samples.
+fn vertical_first<const C: usize>(h: &Horizontal<C>, y: &FixedAxis, src_w: usize) -> bool {
+    let x = h.axis();
+    let per_row = (0..x.dst_len())
+        .map(|o| 3.0 * (h.offsets[o + 1] - h.offsets[o]) as f64 + 8.0)
+        .sum::<f64>();
+    let pairs = (0..y.dst_len())
+        .map(|o| y.taps(o).1.iter().filter(|&&w| w != 0).count().div_ceil(2) as f64)
+        .sum::<f64>();
+    let vertical = |samples: usize| pairs * 3.0 * samples as f64 / 32.0;
+    let h_first = y.src_len() as f64 * per_row + vertical(x.dst_len() * C);
+    let v_first = vertical(src_w * C) + y.dst_len() as f64 * per_row;
+    v_first < h_first
+}
+
+/// The source and its conversions, shared by the tasks.
+struct Job<'a, const C: usize> {
+    codec: &'a Codec8,
+    src: &'a [u8],
+    src_w: usize,
+}
+
+/// Source rows produced ahead per step of a ring.
+const BAND: usize = 4;
+
+impl<const C: usize> Job<'_, C> {
+    /// Source row `y` decoded into `out` (`src_w · C` samples, or more: the rest is untouched).
+    fn decode(&self, y: usize, out: &mut [i16]) {
+        let n = self.src_w * C;
+        kernel::decode(
+            &self.codec.decode,
+            &self.src[y * n..(y + 1) * n],
+            &mut out[..n],
+        );
+    }
+
+    /// A zeroed row of `src_w` pixels plus the horizontal pass's padding.
+    fn padded(&self) -> Vec<i16> {
+        vec![0; self.src_w * C + PAD]
+    }
+
+    fn horizontal_only(&self, h: &Horizontal<C>, out: &mut [u8]) {
+        let stride = h.axis().dst_len() * C;
+        out.par_chunks_mut(stride).enumerate().for_each_init(
+            || (self.padded(), vec![0; stride]),
+            |(row, filtered), (y, out_row)| {
+                self.decode(y, row);
+                h.filter(row, filtered);
+                self.codec.encode_row(filtered, out_row);
+            },
+        );
+    }
+
+    /// The vertical pass last, over source rows decoded (no `h`) or decoded and filtered by `h`
+    /// into the ring.
+    fn vertical(&self, h: Option<&Horizontal<C>>, y: &AxisWeights, out: &mut [u8]) {
+        let fy = FixedAxis::new(y);
+        let width = h.map_or(self.src_w, |h| h.axis().dst_len()) * C;
+        let task = task_rows(y.dst_len(), 1);
+        out.par_chunks_mut(task * width)
+            .enumerate()
+            .for_each(|(t, chunk)| {
+                let outputs = t * task..t * task + chunk.len() / width;
+                let mut ring = Ring::new(y, outputs.clone(), width, 1, BAND, 0i16);
+                let mut row = self.padded();
+                let mut acc = vec![0; width];
+                for (o, out_row) in outputs.zip(chunk.chunks_exact_mut(width)) {
+                    while let Some(band) = ring.next_band(o..o + 1, BAND) {
+                        for j in band.clone() {
+                            let r = ring.source_row(j);
+                            match h {
+                                Some(h) => {
+                                    self.decode(r, &mut row);
+                                    h.filter(&row, ring.slot_mut(j));
+                                }
+                                None => self.decode(r, ring.slot_mut(j)),
+                            }
+                        }
+                        ring.mark_ready(band.end);
+                    }
+                    vertical_row(&fy, o, &ring, &mut acc);
+                    self.codec.encode_row(&acc, out_row);
+                }
+            });
+    }
+
+    /// The vertical pass first, over decoded source rows in the ring, each result filtered by
+    /// `h` straight away.
+    fn vertical_first(&self, h: &Horizontal<C>, y: &AxisWeights, fy: &FixedAxis, out: &mut [u8]) {
+        let stride = h.axis().dst_len() * C;
+        let width = self.src_w * C;
+        let task = task_rows(y.dst_len(), 1);
+        out.par_chunks_mut(task * stride)
+            .enumerate()
+            .for_each(|(t, chunk)| {
+                let outputs = t * task..t * task + chunk.len() / stride;
+                let mut ring = Ring::new(y, outputs.clone(), width, 1, BAND, 0i16);
+                let mut column = self.padded();
+                let mut filtered = vec![0; stride];
+                for (o, out_row) in outputs.zip(chunk.chunks_exact_mut(stride)) {
+                    while let Some(band) = ring.next_band(o..o + 1, BAND) {
+                        for j in band.clone() {
+                            self.decode(ring.source_row(j), ring.slot_mut(j));
+                        }
+                        ring.mark_ready(band.end);
+                    }
+                    vertical_row(fy, o, &ring, &mut column[..width]);
+                    h.filter(&column, &mut filtered);
+                    self.codec.encode_row(&filtered, out_row);
+                }
+            });
+    }
+}
+
+/// Output row `o` of the vertical table `y` from the rows in `ring`.
+fn vertical_row(y: &FixedAxis, o: usize, ring: &Ring<i16>, out: &mut [i16]) {
+    let (first, w) = y.taps(o);
+    let taps: Vec<(i16, &[i16])> = w
+        .iter()
+        .enumerate()
+        .filter(|&(_, &w)| w != 0)
+        .map(|(k, &w)| (w, ring.row(first + k)))
+        .collect();
+    kernel::vertical(&taps, out);
+}
