@@ -19,7 +19,11 @@ fn the_filter_table_shows_nearest_aliasing_and_lanczos3_not_and_draws_the_chart(
     let v: Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["knob"], "filter");
     let rows = v["rows"].as_array().unwrap();
-    assert_eq!(rows.len(), 12, "11 filters and lanczos3 on sRGB values");
+    assert_eq!(
+        rows.len(),
+        13,
+        "11 filters, lanczos3 in f32 and lanczos3 on sRGB values"
+    );
     let row = |name: &str| rows.iter().find(|r| r["setting"] == name).unwrap();
     let num = |name: &str, key: &str| row(name)[key].as_f64().unwrap();
     assert!(num("nearest", "alias") > 0.25);

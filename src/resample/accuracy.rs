@@ -28,7 +28,7 @@
 use image::DynamicImage;
 
 use super::filter::Filter;
-use super::resize::{ResizeError, ResizeOptions, resize};
+use super::resize::{Precision, ResizeError, ResizeOptions, resize};
 use super::transfer::Colorspace;
 use crate::color::srgb;
 use crate::metrics::{self, CompareOptions, MetricsError};
@@ -105,16 +105,29 @@ pub fn filter_tradeoff(study: &FilterStudy) -> Result<Table, StudyError> {
     let reference =
         pattern::render_reduced(Pattern::ZonePlate, options(REFERENCE_SAMPLES, true), factor)?;
     let out = reference.width();
-    let mut settings: Vec<(String, Filter, Colorspace)> = Filter::ALL
+    let mut settings: Vec<(String, Filter, Colorspace, Precision)> = Filter::ALL
         .iter()
-        .map(|&f| (f.to_string(), f, Colorspace::Linear))
+        .map(|&f| (f.to_string(), f, Colorspace::Linear, Precision::Fixed))
         .collect();
-    settings.push(("lanczos3/srgb".into(), Filter::Lanczos3, Colorspace::Srgb));
+    // What the fixed-point default costs against f32, and what filtering stored values costs.
+    settings.push((
+        "lanczos3/float".into(),
+        Filter::Lanczos3,
+        Colorspace::Linear,
+        Precision::Float,
+    ));
+    settings.push((
+        "lanczos3/srgb".into(),
+        Filter::Lanczos3,
+        Colorspace::Srgb,
+        Precision::Fixed,
+    ));
     let mut rows = Vec::with_capacity(settings.len());
-    for (setting, filter, colorspace) in settings {
+    for (setting, filter, colorspace, precision) in settings {
         let opts = ResizeOptions {
             filter: Some(filter),
             colorspace,
+            precision,
             ..ResizeOptions::new(out, out)
         };
         let (seconds, result) = median_seconds(runs, || resize(&source, &opts));
@@ -218,7 +231,7 @@ mod tests {
                 .map(|r| r.values[column])
                 .unwrap()
         };
-        assert_eq!(table.rows.len(), Filter::ALL.len() + 1);
+        assert_eq!(table.rows.len(), Filter::ALL.len() + 2);
         let alias = |name| value(name, 1);
         let detail = |name| value(name, 2);
         // Measured at this size: nearest 0.273, box 0.054, lanczos3 0.027, bspline 0.008,
@@ -239,6 +252,9 @@ mod tests {
         );
         // Against the box-averaged reference, nearest is far worse than Lanczos 3 too.
         assert!(value("nearest", 3) < 15.0 && value("lanczos3", 3) > 25.0);
+        // The fixed-point default measures as f32 does, to well under a level (1/255 = 0.004).
+        let (fixed, float) = (value("lanczos3", 0), value("lanczos3/float", 0));
+        assert!((fixed - float).abs() < 1e-3, "fixed {fixed}, float {float}");
         // Weighing both bands, Lanczos 3 beats the box, the B-spline and nearest.
         for worse in ["nearest", "box", "bspline"] {
             assert!(value(worse, 0) > 1.5 * value("lanczos3", 0), "{worse}");

@@ -350,8 +350,8 @@ fn fixed_point_stays_within_one_level_of_f32() {
         for colorspace in [Colorspace::Linear, Colorspace::Srgb] {
             for edge in [Edge::Clamp, Edge::Reflect, Edge::Wrap] {
                 for filter in [Filter::Lanczos3, Filter::CatmullRom, Filter::Box] {
-                    // Shrinking 4x, enlarging 3x, mixed axes, one axis only.
-                    for (w, h) in [(51, 43), (609, 513), (60, 400), (203, 50), (77, 171)] {
+                    // Shrinking 4x, enlarging 2x, mixed axes, one axis only.
+                    for (w, h) in [(51, 43), (406, 342), (60, 400), (203, 50), (77, 171)] {
                         let at = |precision| {
                             let o = ResizeOptions {
                                 edge,

@@ -16,7 +16,7 @@
 use std::arch::x86_64::*;
 
 use super::kernel::{Horizontal, PAD};
-use super::table::SHIFT;
+use super::table::{DecodeTable, SHIFT};
 
 /// Whether the CPU has what these forms use.
 pub(super) fn available() -> bool {
@@ -32,7 +32,7 @@ pub(super) fn available() -> bool {
 }
 
 /// [`super::kernel::decode`]; only called when [`available`].
-pub(super) fn decode(table: &[i16; 256], src: &[u8], out: &mut [i16]) {
+pub(super) fn decode(table: &DecodeTable, src: &[u8], out: &mut [i16]) {
     assert!(available() && src.len() == out.len());
     #[cfg(target_arch = "x86_64")]
     // SAFETY: the features were checked; lengths are equal (asserted).
@@ -71,23 +71,14 @@ pub(super) fn horizontal<const C: usize>(h: &Horizontal<C>, src: &[i16], out: &m
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx512bw,avx512vbmi")]
-unsafe fn decode_avx512(table: &[i16; 256], src: &[u8], out: &mut [i16]) {
-    // The table's low and high bytes, 64 entries per register.
-    let bytes = |high: bool| -> [[u8; 64]; 4] {
-        std::array::from_fn(|r| {
-            std::array::from_fn(|i| {
-                let v = table[r * 64 + i] as u16;
-                if high { (v >> 8) as u8 } else { v as u8 }
-            })
-        })
-    };
-    let (lo, hi) = (bytes(false), bytes(true));
-    // SAFETY (all loads and stores below): `x + 64 <= n` bounds every access; the tables are
-    // 64-byte arrays.
+unsafe fn decode_avx512(table: &DecodeTable, src: &[u8], out: &mut [i16]) {
+    // SAFETY (all loads and stores below): `x + 64 <= n` bounds every access; the byte planes
+    // are 256 bytes, read 64 at a time.
     unsafe {
-        let load = |t: &[u8; 64]| _mm512_loadu_si512(t.as_ptr().cast());
-        let lo = lo.map(|t| load(&t));
-        let hi = hi.map(|t| load(&t));
+        let planes = |plane: &[u8; 256]| -> [__m512i; 4] {
+            std::array::from_fn(|r| _mm512_loadu_si512(plane.as_ptr().add(64 * r).cast()))
+        };
+        let (lo, hi) = (planes(&table.low), planes(&table.high));
         let first = _mm512_setr_epi64(0, 1, 8, 9, 2, 3, 10, 11);
         let second = _mm512_setr_epi64(4, 5, 12, 13, 6, 7, 14, 15);
         let n = src.len();
@@ -111,7 +102,7 @@ unsafe fn decode_avx512(table: &[i16; 256], src: &[u8], out: &mut [i16]) {
             x += 64;
         }
         for (o, &s) in out[x..].iter_mut().zip(&src[x..]) {
-            *o = table[usize::from(s)];
+            *o = table.samples[usize::from(s)];
         }
     }
 }

@@ -15,7 +15,7 @@
 use std::sync::OnceLock;
 
 use super::avx512;
-use super::table::{FixedAxis, SHIFT};
+use super::table::{DecodeTable, FixedAxis, SHIFT};
 
 /// Samples past the end of a row the horizontal pass may read: its vector loads take 32
 /// samples from a group's first pixel. They are multiplied by zero weights.
@@ -33,7 +33,7 @@ fn round(sum: i32) -> i16 {
 }
 
 /// Working samples of the stored levels `src` into `out` (same length).
-pub(crate) fn decode(table: &[i16; 256], src: &[u8], out: &mut [i16]) {
+pub(crate) fn decode(table: &DecodeTable, src: &[u8], out: &mut [i16]) {
     assert_eq!(src.len(), out.len(), "one sample per level");
     if vectorised() {
         avx512::decode(table, src, out);
@@ -42,9 +42,9 @@ pub(crate) fn decode(table: &[i16; 256], src: &[u8], out: &mut [i16]) {
     }
 }
 
-fn decode_reference(table: &[i16; 256], src: &[u8], out: &mut [i16]) {
+fn decode_reference(table: &DecodeTable, src: &[u8], out: &mut [i16]) {
     for (o, &s) in out.iter_mut().zip(src) {
-        *o = table[usize::from(s)];
+        *o = table.samples[usize::from(s)];
     }
 }
 
@@ -210,7 +210,7 @@ mod tests {
 
     #[test]
     fn decode_forms_agree_on_every_level() {
-        let table: [i16; 256] = std::array::from_fn(|k| (k as i16 - 100) * 97);
+        let table = DecodeTable::new(std::array::from_fn(|k| (k as i16 - 100) * 97));
         let src: Vec<u8> = (0..1000).map(|i| (i * 37 % 256) as u8).collect();
         let mut fast = vec![0; src.len()];
         let mut reference = vec![0; src.len()];

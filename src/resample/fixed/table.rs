@@ -93,11 +93,33 @@ fn quantize(taps: Taps<'_>) -> Vec<i16> {
         .collect()
 }
 
+/// The working sample of each stored level, also as byte planes for the vector lookup.
+#[derive(Debug)]
+pub(crate) struct DecodeTable {
+    /// The working value of each stored level.
+    pub(crate) samples: [i16; 256],
+    /// The low bytes of `samples`.
+    pub(crate) low: [u8; 256],
+    /// The high bytes of `samples`.
+    pub(crate) high: [u8; 256],
+}
+
+impl DecodeTable {
+    /// The table of `samples`.
+    pub(crate) fn new(samples: [i16; 256]) -> DecodeTable {
+        DecodeTable {
+            samples,
+            low: samples.map(|v| v.to_le_bytes()[0]),
+            high: samples.map(|v| v.to_le_bytes()[1]),
+        }
+    }
+}
+
 /// The conversions between stored 8-bit levels and the fixed-point working samples.
 #[derive(Debug)]
 pub(crate) struct Codec8 {
     /// The working value of each stored level.
-    pub(crate) decode: [i16; 256],
+    pub(crate) decode: DecodeTable,
     /// The stored level of each working value in `0..=ENCODE_MAX` (larger ones clamp to it).
     encode: Vec<u8>,
 }
@@ -112,13 +134,13 @@ impl Codec8 {
         let top = usize::from(ENCODE_MAX.unsigned_abs());
         match colorspace {
             Colorspace::Srgb => Codec8 {
-                decode: std::array::from_fn(|k| (k as i16) << 6),
+                decode: DecodeTable::new(std::array::from_fn(|k| (k as i16) << 6)),
                 encode: (0..=top).map(|v| ((v + 32) >> 6).min(255) as u8).collect(),
             },
             Colorspace::Linear => Codec8 {
-                decode: std::array::from_fn(|k| {
+                decode: DecodeTable::new(std::array::from_fn(|k| {
                     (srgb::decode64(k as f64 / 255.0) * f64::from(ONE)).round() as i16
-                }),
+                })),
                 encode: (0..=top)
                     .map(|v| (srgb::encode64(v as f64 / f64::from(ONE)) * 255.0).round() as u8)
                     .collect(),
@@ -180,7 +202,10 @@ mod tests {
         for colorspace in [Colorspace::Srgb, Colorspace::Linear] {
             let codec = Codec8::new(colorspace);
             let levels: Vec<u8> = (0..=255).collect();
-            let working: Vec<i16> = levels.iter().map(|&k| codec.decode[k as usize]).collect();
+            let working: Vec<i16> = levels
+                .iter()
+                .map(|&k| codec.decode.samples[k as usize])
+                .collect();
             let mut back = vec![0u8; 256];
             codec.encode_row(&working, &mut back);
             assert_eq!(back, levels, "{colorspace:?}");
@@ -190,8 +215,8 @@ mod tests {
             );
         }
         let linear = Codec8::new(Colorspace::Linear);
-        assert_eq!(&linear.decode[..3], &[0, 5, 10]);
-        assert_eq!(linear.decode[255], ENCODE_MAX);
+        assert_eq!(&linear.decode.samples[..3], &[0, 5, 10]);
+        assert_eq!(linear.decode.samples[255], ENCODE_MAX);
         // Half the light is sRGB 187.5…: 188, as the f32 path gives.
         let mut mid = [0u8];
         linear.encode_row(&[(ONE / 2) as i16], &mut mid);
