@@ -9,6 +9,7 @@ mod pattern;
 mod project;
 mod resize;
 mod rotate;
+mod tile;
 mod trace;
 mod tradeoff;
 mod util;

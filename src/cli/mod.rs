@@ -8,6 +8,7 @@ mod convolve;
 mod dither;
 mod filters;
 mod fov;
+mod merge;
 mod palettes;
 mod pattern;
 mod project;
@@ -58,6 +59,8 @@ enum Command {
     Project(Box<project::Args>),
     /// Ray-trace a course scene file (or, with no file, the built-in demo scene).
     Trace(trace::Args),
+    /// Join the part files of `trace --tile`/`--crop` into the whole image.
+    Merge(merge::Args),
     /// Reduce an image to a palette with error diffusion, ordered or noise dithering.
     Dither(dither::Args),
     /// List the built-in palettes with swatches; --plot draws them.
@@ -89,6 +92,7 @@ pub fn run() -> anyhow::Result<ExitCode> {
         Command::Fov(args) => fov::run(args),
         Command::Project(args) => project::run(*args),
         Command::Trace(args) => trace::run(args),
+        Command::Merge(args) => merge::run(args),
         Command::Dither(args) => dither::run(args),
         Command::Palettes(args) => palettes::run(args),
     }

@@ -9,7 +9,11 @@ use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
 use toolkit::io::{self, Location, OutputFormat};
 use toolkit::trace::parse::{self, Options};
+use toolkit::trace::part::{self, Placement};
+use toolkit::trace::region::Region;
 use toolkit::trace::render::{self, RenderOptions, Rendered};
+use toolkit::trace::sampling::{MAX_SAMPLES, Sampling};
+use toolkit::trace::tiling::TileSpec;
 use toolkit::trace::{demo, plan::Plan, scene::Scene};
 
 /// Arguments of `toolkit trace`.
@@ -17,7 +21,9 @@ use toolkit::trace::{demo, plan::Plan, scene::Scene};
 #[command(
     after_help = "Without SCENE, renders the built-in demo scene to trace.png.\n\
 Scene files: the course format, 2017 (`sphere x y z r`) or colon (`sphere: x y z r`) syntax.\n\
-The output format follows the extension; .exr and .hdr keep unclamped linear values."
+The output format follows the extension; .exr and .hdr keep unclamped linear values.\n\
+--tile and --crop write a PNG part file that records where it belongs; `toolkit merge` joins\n\
+parts into the image a single render makes, byte for byte."
 )]
 pub struct Args {
     /// Scene file (.scn or .txt); omit for the built-in demo.
@@ -40,19 +46,51 @@ pub struct Args {
     /// Make every scene-file warning (unknown command, extra arguments, ...) an error.
     #[arg(long)]
     strict: bool,
+    /// Samples per pixel: 1 is the pixel centre (as the course renders); more antialias, jittered
+    /// in a stratified grid and averaged in linear light.
+    #[arg(long, value_name = "N", default_value_t = 1,
+          value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_SAMPLES)))]
+    samples: u32,
+    /// Seed of the sample jitter; a pixel's samples depend only on it, the pixel and N.
+    #[arg(long, value_name = "S", default_value_t = 0)]
+    seed: u64,
+    /// Render only tile K of N (0-based; bands of rows) as a part file for `toolkit merge`.
+    /// K and N may be `env`: K from TOOLKIT_TILE_INDEX, JOB_COMPLETION_INDEX or
+    /// SLURM_ARRAY_TASK_ID, N from TOOLKIT_TILE_COUNT or SLURM_ARRAY_TASK_COUNT.
+    #[arg(long, value_name = "K/N", conflicts_with = "crop")]
+    tile: Option<TileSpec>,
+    /// Render only the rectangle x0,y0,x1,y1 (pixels, x1 and y1 exclusive) as a part file.
+    #[arg(long, value_name = "X0,Y0,X1,Y1")]
+    crop: Option<String>,
 }
 
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let start = Instant::now();
     let scene = load(&args)?;
     let parse_time = start.elapsed();
+    let sampling = Sampling::new(args.samples, args.seed)?;
     if args.explain {
-        print!("{}", Plan::new(&scene));
+        print!("{}", Plan::new(&scene).with_sampling(sampling));
         if !args.stats {
             return Ok(ExitCode::SUCCESS);
         }
     }
-    let out = args.output.clone().unwrap_or_else(|| scene.output_path());
+    let part = part_region(&args, &scene)?;
+    let out = match (&args.output, &part) {
+        (Some(out), _) => out.clone(),
+        (None, None) => scene.output_path(),
+        (None, Some((_, name))) => {
+            let full = scene.output_path();
+            let stem = full.file_stem().unwrap_or_default().to_string_lossy();
+            full.with_file_name(format!("{stem}.{name}.png"))
+        }
+    };
+    if part.is_some() && OutputFormat::from_path(&out) != Some(OutputFormat::Png) {
+        anyhow::bail!(
+            "{}: part files are PNG (they carry their placement in a tEXt chunk): expected a .png output",
+            out.display()
+        );
+    }
     let format = OutputFormat::from_path(&out).with_context(|| {
         format!(
             "{}: cannot tell the image format from the extension (expected one of {})",
@@ -72,27 +110,41 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         &RenderOptions {
             threads: args.threads.map(|t| t as usize),
             progress: bar.as_ref().map(|_| &report as &(dyn Fn(u64, u64) + Sync)),
+            sampling,
+            region: part.as_ref().map(|p| p.0),
         },
     )?;
     if let Some(bar) = bar {
         bar.finish_and_clear();
     }
     let start = Instant::now();
-    let img = rendered.film.to_image(format.holds_float());
-    let write = io::write_image(&img, &Location::File(out.clone()), Some(format))?;
-    let write_time = start.elapsed();
-    for loss in &write.losses {
-        eprintln!("toolkit: note: {}: {loss}", out.display());
+    if let Some((region, _)) = part {
+        let full = (scene.film.width, scene.film.height);
+        let placement = Placement::new(full, region, sampling, scene_fingerprint(&args)?);
+        part::write_part(&out, &rendered.film.to_rgb8(), &placement)?;
+    } else {
+        let img = rendered.film.to_image(format.holds_float());
+        let write = io::write_image(&img, &Location::File(out.clone()), Some(format))?;
+        for loss in &write.losses {
+            eprintln!("toolkit: note: {}: {loss}", out.display());
+        }
     }
+    let write_time = start.elapsed();
     if args.stats {
         print_stats(&rendered, parse_time, write_time);
     }
     if !args.quiet {
+        let r = rendered.region;
+        let part = if (r.width(), r.height()) == (scene.film.width, scene.film.height) {
+            String::new()
+        } else {
+            format!(", pixels {r} of {}x{}", scene.film.width, scene.film.height)
+        };
         eprintln!(
-            "toolkit: wrote {} ({}x{})",
+            "toolkit: wrote {} ({}x{}{part})",
             out.display(),
-            scene.film.width,
-            scene.film.height
+            r.width(),
+            r.height()
         );
     }
     Ok(ExitCode::SUCCESS)
@@ -113,6 +165,48 @@ fn load(args: &Args) -> anyhow::Result<Scene> {
         eprintln!("toolkit: warning: {w}");
     }
     Ok(parsed.scene)
+}
+
+/// The rectangle of a `--tile` or `--crop` render and the name it adds to the default output
+/// (`part-K-of-N`, `crop-X0-Y0-X1-Y1`); `None` for a whole render.
+fn part_region(args: &Args, scene: &Scene) -> anyhow::Result<Option<(Region, String)>> {
+    let (w, h) = (scene.film.width, scene.film.height);
+    if let Some(spec) = &args.tile {
+        let tile = spec.resolve(|k| std::env::var(k).ok())?;
+        let region = Region::tile(tile.index, tile.count, w, h)?;
+        if !args.quiet {
+            eprintln!(
+                "toolkit: tile {}/{} ({}): rows {}..{} of {h}",
+                tile.index,
+                tile.count,
+                tile.origin,
+                region.y0(),
+                region.y1()
+            );
+        }
+        return Ok(Some((
+            region,
+            format!("part-{}-of-{}", tile.index, tile.count),
+        )));
+    }
+    let Some(crop) = &args.crop else {
+        return Ok(None);
+    };
+    let region = Region::parse_crop(crop, w, h)?;
+    let name = format!("crop-{}", region.to_string().replace(',', "-"));
+    Ok(Some((region, name)))
+}
+
+/// What identifies the scene in a part file: the scene file's bytes, or the demo.
+fn scene_fingerprint(args: &Args) -> anyhow::Result<String> {
+    match &args.scene {
+        None => Ok(format!("demo-{}", env!("CARGO_PKG_VERSION"))),
+        Some(path) => {
+            let bytes = std::fs::read(path)
+                .with_context(|| format!("{}: cannot read the scene again", path.display()))?;
+            Ok(part::fingerprint(&bytes))
+        }
+    }
 }
 
 /// A progress bar on stderr when it is a terminal and not silenced.

@@ -7,12 +7,14 @@
 //! * Ia = 0 or Ka = 0: no ambient term.
 //! * Per light and point (in the integrator): a light behind the surface or outside a spot cone
 //!   casts no shadow ray.
+//! * One sample per pixel: the centre ray only; antialiasing is an effect only with more.
 //!
 //! `toolkit trace --explain` prints the plan ([`Plan`]'s `Display`).
 
 use std::fmt;
 
 use super::light::PreparedLight;
+use super::sampling::Sampling;
 use super::scene::{Light, Material, Rgb, Scene};
 
 /// What one material needs at a hit.
@@ -64,6 +66,7 @@ struct Summary {
     scene_max_depth: u32,
     width: u32,
     height: u32,
+    sampling: Sampling,
 }
 
 impl Plan {
@@ -141,6 +144,17 @@ impl Plan {
         }
     }
 
+    /// The plan with `sampling` as the pixels' samples (the default is the centre alone).
+    pub fn with_sampling(mut self, sampling: Sampling) -> Plan {
+        self.summary.sampling = sampling;
+        self
+    }
+
+    /// Samples per pixel and their seed.
+    pub fn sampling(&self) -> Sampling {
+        self.summary.sampling
+    }
+
     /// Whether any secondary (mirror or refracted) ray can be cast.
     pub fn recurses(&self) -> bool {
         self.max_depth > 0
@@ -150,11 +164,23 @@ impl Plan {
 impl fmt::Display for Plan {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let s = &self.summary;
-        writeln!(
-            f,
-            "film: {}x{}, one primary ray per pixel centre",
-            s.width, s.height
-        )?;
+        if s.sampling.antialiased() {
+            let (cols, rows) = s.sampling.grid();
+            writeln!(
+                f,
+                "film: {}x{}, antialiasing: {} primary rays per pixel, multi-jittered in a {cols}x{rows} grid (seed {}), box-filtered mean in linear light",
+                s.width,
+                s.height,
+                s.sampling.samples(),
+                s.sampling.seed()
+            )?;
+        } else {
+            writeln!(
+                f,
+                "film: {}x{}, one primary ray per pixel centre (no antialiasing)",
+                s.width, s.height
+            )?;
+        }
         writeln!(
             f,
             "geometry: {} spheres, {} triangles ({} with interpolated normals), one BVH",

@@ -1,9 +1,11 @@
 //! Rendering: the whole data path from a validated scene to a film, with counts and timings.
 //!
 //! scene → [`Plan`] → [`Bvh`] → camera → tiles of 16×16 pixels traced in parallel (rayon, on a
-//! pool of `threads` when given) → [`Film`]. Each pixel is one ray through its centre; tiles are
+//! pool of `threads` when given) → [`Film`]. Each pixel is the mean of its samples
+//! ([`Sampling`]: the centre alone by default), whose jitter is seeded per pixel; tiles are
 //! independent and counted separately, so the image and the counts are the same for any thread
-//! count.
+//! count. A [`Region`] renders only part of the image (the film is then that rectangle, with the
+//! camera of the full image), and each of its pixels is the same as in the full render.
 
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::{Duration, Instant};
@@ -14,7 +16,9 @@ use super::bvh::Bvh;
 use super::film::Film;
 use super::integrator::Integrator;
 use super::plan::Plan;
-use super::scene::{Scene, SceneError};
+use super::region::Region;
+use super::sampling::Sampling;
+use super::scene::{Rgb, Scene, SceneError};
 use super::stats::RayCounts;
 use crate::project::{Camera, CameraError};
 
@@ -30,6 +34,16 @@ pub enum RenderError {
     /// The camera cannot be built.
     #[error("camera: {0}")]
     Camera(#[from] CameraError),
+    /// A region outside the film.
+    #[error("region {region} does not fit the {width}x{height} film")]
+    Region {
+        /// The region asked for.
+        region: Region,
+        /// Film width.
+        width: u32,
+        /// Film height.
+        height: u32,
+    },
     /// The thread pool could not start.
     #[error("cannot start {threads} render threads: {message}")]
     Threads {
@@ -47,6 +61,10 @@ pub struct RenderOptions<'a> {
     pub threads: Option<usize>,
     /// Called from worker threads with (pixels done, pixels total) after each tile.
     pub progress: Option<&'a (dyn Fn(u64, u64) + Sync)>,
+    /// Samples per pixel and their seed.
+    pub sampling: Sampling,
+    /// The part of the image to render; `None` is all of it. It must fit the scene's film.
+    pub region: Option<Region>,
 }
 
 impl std::fmt::Debug for RenderOptions<'_> {
@@ -54,6 +72,8 @@ impl std::fmt::Debug for RenderOptions<'_> {
         f.debug_struct("RenderOptions")
             .field("threads", &self.threads)
             .field("progress", &self.progress.is_some())
+            .field("sampling", &self.sampling)
+            .field("region", &self.region)
             .finish()
     }
 }
@@ -78,6 +98,8 @@ pub struct Rendered {
     pub counts: RayCounts,
     /// Phase times.
     pub timings: Timings,
+    /// The part of the image the film holds.
+    pub region: Region,
     /// The plan that was followed.
     pub plan: Plan,
     /// BVH size: (nodes, primitives, zero-area triangles left out).
@@ -88,12 +110,23 @@ pub struct Rendered {
 pub fn render(scene: &Scene, opts: &RenderOptions<'_>) -> Result<Rendered, RenderError> {
     scene.validate()?;
     let start = Instant::now();
-    let plan = Plan::new(scene);
+    let plan = Plan::new(scene).with_sampling(opts.sampling);
     let plan_time = start.elapsed();
     let start = Instant::now();
     let bvh = Bvh::build(scene);
     let bvh_time = start.elapsed();
     let (w, h) = (scene.film.width, scene.film.height);
+    let region = match opts.region {
+        Some(r) if r.fits(w, h) => r,
+        Some(r) => {
+            return Err(RenderError::Region {
+                region: r,
+                width: w,
+                height: h,
+            });
+        }
+        None => Region::full(w, h),
+    };
     let c = &scene.camera;
     let camera = Camera::course(c.eye, c.view_dir, c.up, c.half_angle_deg, w, h)?;
     let start = Instant::now();
@@ -101,7 +134,7 @@ pub fn render(scene: &Scene, opts: &RenderOptions<'_>) -> Result<Rendered, Rende
         plan: &plan,
         bvh: &bvh,
     };
-    let trace = || trace_tiles(&integrator, &camera, w, h, opts.progress);
+    let trace = || trace_tiles(&integrator, &camera, region, opts.sampling, opts.progress);
     let (pixels, counts) = match opts.threads {
         None => trace(),
         Some(threads) => rayon::ThreadPoolBuilder::new()
@@ -115,13 +148,14 @@ pub fn render(scene: &Scene, opts: &RenderOptions<'_>) -> Result<Rendered, Rende
     };
     let trace_time = start.elapsed();
     Ok(Rendered {
-        film: Film::from_pixels(w, h, pixels),
+        film: Film::from_pixels(region.width(), region.height(), pixels),
         counts,
         timings: Timings {
             plan: plan_time,
             bvh: bvh_time,
             trace: trace_time,
         },
+        region,
         bvh_size: (
             bvh.node_count(),
             bvh.primitive_count(),
@@ -131,17 +165,18 @@ pub fn render(scene: &Scene, opts: &RenderOptions<'_>) -> Result<Rendered, Rende
     })
 }
 
-/// Trace every tile in parallel and assemble the pixels in row-major order.
+/// Trace every tile of `region` in parallel and assemble its pixels in row-major order.
 fn trace_tiles(
     integrator: &Integrator<'_>,
     camera: &Camera,
-    w: u32,
-    h: u32,
+    region: Region,
+    sampling: Sampling,
     progress: Option<&(dyn Fn(u64, u64) + Sync)>,
 ) -> (Vec<[f32; 3]>, RayCounts) {
+    let (w, h) = (region.width(), region.height());
     let tiles_x = w.div_ceil(TILE);
     let tiles_y = h.div_ceil(TILE);
-    let total = w as u64 * h as u64;
+    let total = region.area();
     let done = AtomicU64::new(0);
     let tiles: Vec<(u32, u32, Vec<[f32; 3]>, RayCounts)> = (0..tiles_x * tiles_y)
         .into_par_iter()
@@ -150,10 +185,18 @@ fn trace_tiles(
             let (tw, th) = (TILE.min(w - tx), TILE.min(h - ty));
             let mut counts = RayCounts::default();
             let mut out = Vec::with_capacity((tw * th) as usize);
-            for y in ty..ty + th {
-                for x in tx..tx + tw {
-                    let ray = camera.ray(x as f64 + 0.5, y as f64 + 0.5);
-                    let c = integrator.primary(ray.origin, ray.dir, &mut counts);
+            let mut offsets = Vec::with_capacity(sampling.samples() as usize);
+            for y in region.y0() + ty..region.y0() + ty + th {
+                for x in region.x0() + tx..region.x0() + tx + tw {
+                    let c = pixel(
+                        integrator,
+                        camera,
+                        sampling,
+                        x,
+                        y,
+                        &mut offsets,
+                        &mut counts,
+                    );
                     out.push([c.x as f32, c.y as f32, c.z as f32]);
                 }
             }
@@ -175,6 +218,26 @@ fn trace_tiles(
         }
     }
     (pixels, counts)
+}
+
+/// The colour of full-image pixel (x, y): the mean of its samples, summed in sample order (a box
+/// filter in linear light). One sample is the centre ray exactly.
+fn pixel(
+    integrator: &Integrator<'_>,
+    camera: &Camera,
+    sampling: Sampling,
+    x: u32,
+    y: u32,
+    offsets: &mut Vec<[f64; 2]>,
+    counts: &mut RayCounts,
+) -> Rgb {
+    sampling.offsets(x, y, offsets);
+    let mut sum = Rgb::ZERO;
+    for &[dx, dy] in offsets.iter() {
+        let ray = camera.ray(f64::from(x) + dx, f64::from(y) + dy);
+        sum += integrator.primary(ray.origin, ray.dir, counts);
+    }
+    sum / offsets.len() as f64
 }
 
 #[cfg(test)]

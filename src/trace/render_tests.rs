@@ -3,6 +3,8 @@
 use glam::DVec3;
 
 use super::*;
+use crate::trace::region::Region;
+use crate::trace::sampling::Sampling;
 use crate::trace::scene::{CameraSpec, FilmSize, Light, Material, Rgb, Sphere};
 
 const W: u32 = 40;
@@ -262,4 +264,58 @@ fn counts_and_image_do_not_depend_on_threads() {
     assert_eq!(one.film, two.film);
     assert_eq!(one.counts, two.counts);
     assert!(one.counts.reflection > 0 && one.counts.refraction > 0);
+}
+
+#[test]
+fn a_region_renders_the_same_pixels_as_the_whole_image() {
+    let mut s = scene();
+    s.spheres.push(Sphere {
+        center: DVec3::new(0.3, -0.2, 4.0),
+        radius: 1.2,
+        material: 0,
+    });
+    s.materials[0].ambient = Rgb::ONE;
+    s.ambient = Rgb::splat(0.7);
+    let sampling = Sampling::new(6, 11).unwrap();
+    let whole = render(
+        &s,
+        &RenderOptions {
+            sampling,
+            ..RenderOptions::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(whole.counts.primary, u64::from(W * H) * 6);
+    let region = Region::new(7, 3, 33, 29, W, H).unwrap();
+    let part = render(
+        &s,
+        &RenderOptions {
+            sampling,
+            region: Some(region),
+            threads: Some(1),
+            ..RenderOptions::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(part.counts.primary, 26 * 26 * 6);
+    for y in 0..26 {
+        for x in 0..26 {
+            assert_eq!(part.film.pixel(x, y), whole.film.pixel(x + 7, y + 3));
+        }
+    }
+    // Edge pixels are fractions of the sphere: between background (0) and ambient 0.7.
+    let partial = (0..W * H)
+        .map(|i| whole.film.pixel(i % W, i / W)[0])
+        .filter(|&v| v > 0.01 && v < 0.69)
+        .count();
+    assert!(partial > 20, "{partial} antialiased edge pixels");
+    let outside = Region::new(0, 0, W + 1, H, W + 1, H).unwrap();
+    let err = render(
+        &s,
+        &RenderOptions {
+            region: Some(outside),
+            ..RenderOptions::default()
+        },
+    );
+    assert!(matches!(err, Err(RenderError::Region { .. })));
 }
