@@ -401,3 +401,55 @@ fn samples_count_primary_rays_and_the_plan_names_antialiasing_only_above_one() {
         .count();
     assert!(differ > 100, "{differ}");
 }
+
+#[test]
+fn the_samples_tradeoff_table_falls_with_n_and_draws_the_chart() {
+    let dir = scene_dir();
+    let out = toolkit(&dir)
+        .args([
+            "tradeoff",
+            "samples",
+            "s.scn",
+            "--counts",
+            "1,4,16",
+            "--reference",
+            "64",
+            "--width",
+            "48",
+            "--runs",
+            "1",
+            "--json",
+            "--plot",
+            "chart.png",
+        ])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", stderr_of(&out));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["knob"], "samples");
+    assert!(v["job"].as_str().unwrap().contains("at 48x36"), "{v}");
+    let rows = v["rows"].as_array().unwrap();
+    let settings: Vec<&str> = rows
+        .iter()
+        .map(|r| r["setting"].as_str().unwrap())
+        .collect();
+    assert_eq!(settings, ["spp=1", "spp=4", "spp=16"]);
+    let rmse: Vec<f64> = rows.iter().map(|r| r["rmse"].as_f64().unwrap()).collect();
+    assert!(
+        rmse[0] > 1.5 * rmse[1] && rmse[1] > 1.5 * rmse[2],
+        "{rmse:?}"
+    );
+    assert_eq!(open(dir.path("chart.png")).width(), 800);
+    let err = fails(
+        &dir,
+        &[
+            "tradeoff",
+            "samples",
+            "--counts",
+            "1,300",
+            "--reference",
+            "256",
+        ],
+    );
+    assert!(err.contains("fewer than the reference's 256"), "{err}");
+}

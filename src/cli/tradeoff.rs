@@ -2,6 +2,7 @@
 //! table of each setting's time and error, and with `--plot` the error-vs-time chart.
 
 use std::io::Write;
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::Context;
@@ -9,6 +10,9 @@ use clap::Subcommand;
 use image::DynamicImage;
 use toolkit::io::{self, Location};
 use toolkit::resample::{FilterStudy, filter_tradeoff};
+use toolkit::trace::accuracy::{SamplesStudy, samples_tradeoff};
+use toolkit::trace::demo;
+use toolkit::trace::parse::{self, Options};
 use toolkit::tradeoff::{Table, chart};
 
 use super::common::write_json;
@@ -28,6 +32,34 @@ enum Knob {
     /// Resampling filters: a zone plate downsized with each, against the ideal low-pass
     /// (aliasing above Nyquist, detail below it) and the area-averaged zone plate.
     Resize(ResizeArgs),
+    /// Antialiasing in `toolkit trace`: a scene (the demo by default) rendered with each number
+    /// of samples per pixel, against a render with many more.
+    Samples(SamplesArgs),
+}
+
+/// Arguments of `toolkit tradeoff samples`.
+#[derive(Debug, clap::Args)]
+struct SamplesArgs {
+    /// Scene file; omit for the built-in demo.
+    scene: Option<PathBuf>,
+    /// Samples per pixel to measure, comma-separated.
+    #[arg(long, value_name = "N,N,...", value_delimiter = ',', default_values_t = SamplesStudy::default().counts)]
+    counts: Vec<u32>,
+    /// Samples per pixel of the reference render.
+    #[arg(long, value_name = "N", default_value_t = SamplesStudy::default().reference)]
+    reference: u32,
+    /// Film width to render at (the height keeps the aspect ratio); 0 keeps the scene's size.
+    #[arg(long, value_name = "PIXELS", default_value_t = 160)]
+    width: u32,
+    /// Timed runs per setting (the median is reported).
+    #[arg(long, value_name = "N", default_value_t = SamplesStudy::default().runs)]
+    runs: usize,
+    /// Render threads (default: all cores).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=1024))]
+    threads: Option<u32>,
+    /// Jitter seed of the measured renders (the reference uses the next one).
+    #[arg(long, value_name = "S", default_value_t = 0)]
+    seed: u64,
 }
 
 /// Arguments of `toolkit tradeoff resize`.
@@ -62,6 +94,30 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             factor: a.factor,
             runs: a.runs,
         })?,
+        Knob::Samples(a) => {
+            let (scene, name) = match &a.scene {
+                None => (demo::scene(), "the demo scene".to_string()),
+                Some(path) => {
+                    let parsed = parse::read_scene(path, Options::default())?;
+                    for w in &parsed.warnings {
+                        eprintln!("toolkit: warning: {w}");
+                    }
+                    (parsed.scene, path.display().to_string())
+                }
+            };
+            samples_tradeoff(
+                &scene,
+                &name,
+                &SamplesStudy {
+                    counts: a.counts,
+                    reference: a.reference,
+                    runs: a.runs,
+                    width: (a.width > 0).then_some(a.width),
+                    threads: a.threads.map(|t| t as usize),
+                    seed: a.seed,
+                },
+            )?
+        }
     };
     report(&table, &args.report)?;
     Ok(ExitCode::SUCCESS)

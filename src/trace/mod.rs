@@ -3,6 +3,7 @@
 //! The data path runs one way: a reader builds a [`scene::Scene`]; the renderer derives a plan of
 //! the effects the scene calls for, builds a BVH, traces, fills a film and quantises it.
 
+pub mod accuracy;
 pub mod bvh;
 pub mod demo;
 pub mod film;
