@@ -18,7 +18,7 @@ fn stdout_of(out: &std::process::Output) -> String {
 }
 
 /// The value printed after `label` by --stats.
-fn stat(text: &str, label: &str) -> u64 {
+pub fn stat(text: &str, label: &str) -> u64 {
     text.lines()
         .find_map(|l| l.trim().strip_prefix(label))
         .unwrap_or_else(|| panic!("no {label} in {text}"))

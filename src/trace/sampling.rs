@@ -98,25 +98,19 @@ impl Sampling {
                 out.push([sx / total, sy / total]);
             }
         }
-        // Shuffle x among the cells of each grid column and y among the cells of each grid row:
-        // each swap keeps every sample in its cell and every thin column and row used once.
+        // Shuffle x among the cells of each grid column, then y among the cells of each grid
+        // row: each swap keeps every sample in its cell and every thin column and row used once.
         let at = |i: u32, j: u32| (j * m + i) as usize;
-        for i in 0..m {
-            for j in 0..n {
-                let k = rng.random_range(j..n);
-                let (a, b) = (at(i, j), at(i, k));
-                let (xa, xb) = (out[a][0], out[b][0]);
-                out[a][0] = xb;
-                out[b][0] = xa;
-            }
-        }
-        for j in 0..n {
-            for i in 0..m {
-                let k = rng.random_range(i..m);
-                let (a, b) = (at(i, j), at(k, j));
-                let (ya, yb) = (out[a][1], out[b][1]);
-                out[a][1] = yb;
-                out[b][1] = ya;
+        for axis in [0, 1] {
+            let (lines, cells) = if axis == 0 { (m, n) } else { (n, m) };
+            let cell = |line, c| if axis == 0 { at(line, c) } else { at(c, line) };
+            for line in 0..lines {
+                for c in 0..cells {
+                    let (a, b) = (cell(line, c), cell(line, rng.random_range(c..cells)));
+                    let (va, vb) = (out[a][axis], out[b][axis]);
+                    out[a][axis] = vb;
+                    out[b][axis] = va;
+                }
             }
         }
     }
