@@ -9,6 +9,7 @@ use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
 use toolkit::io::{self, Location, OutputFormat};
 use toolkit::trace::parse::{self, Options};
+use toolkit::trace::real::Precision;
 use toolkit::trace::render::{self, RenderOptions, Rendered};
 use toolkit::trace::{demo, plan::Plan, scene::Scene};
 
@@ -40,6 +41,28 @@ pub struct Args {
     /// Make every scene-file warning (unknown command, extra arguments, ...) an error.
     #[arg(long)]
     strict: bool,
+    /// Floating-point type of the geometry: f32 (fast, the default) or f64 (for scenes whose
+    /// detail is far smaller than their extent; `toolkit tradeoff precision` measures both).
+    #[arg(long, value_enum, default_value_t = PrecisionArg::F32)]
+    precision: PrecisionArg,
+}
+
+/// `--precision` values.
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+pub enum PrecisionArg {
+    /// Single precision.
+    F32,
+    /// Double precision.
+    F64,
+}
+
+impl From<PrecisionArg> for Precision {
+    fn from(p: PrecisionArg) -> Precision {
+        match p {
+            PrecisionArg::F32 => Precision::F32,
+            PrecisionArg::F64 => Precision::F64,
+        }
+    }
 }
 
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
@@ -72,6 +95,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         &RenderOptions {
             threads: args.threads.map(|t| t as usize),
             progress: bar.as_ref().map(|_| &report as &(dyn Fn(u64, u64) + Sync)),
+            precision: args.precision.into(),
         },
     )?;
     if let Some(bar) = bar {

@@ -6,34 +6,47 @@
 //! mirror and refracted rays, and [`Bvh::any_hit`] for shadow rays, which stops at the first
 //! blocker. Both count the work they do ([`TraversalCounts`]) for `--stats`.
 
-use glam::DVec3;
-
 use super::geom::SurfaceHit;
 use super::geom::bounds::Bounds;
 use super::geom::ray::TraceRay;
-use super::geom::sphere;
-use super::geom::triangle::TriangleGeom;
-use super::scene::{Scene, Sphere};
+use super::geom::sphere::SphereGeom;
+use super::geom::triangle::{TriangleGeom, TriangleHit};
+use super::real::{Real, Vector};
+use super::scene::Scene;
 
 /// A primitive, stored in BVH leaf order.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Primitive {
+pub enum Primitive<R: Real> {
     /// A sphere.
-    Sphere(Sphere),
+    Sphere(SphereGeom<R>),
     /// A triangle.
-    Triangle(TriangleGeom),
+    Triangle(TriangleGeom<R>),
 }
 
-impl Primitive {
-    fn bounds(&self) -> Bounds {
+impl<R: Real> Primitive<R> {
+    fn bounds(&self) -> Bounds<R> {
         match self {
-            Primitive::Sphere(s) => Bounds {
-                min: s.center - DVec3::splat(s.radius),
-                max: s.center + DVec3::splat(s.radius),
-            },
+            // Widened by one ulp outward, so rounding the centre ± radius cannot cut the sphere.
+            Primitive::Sphere(s) => {
+                let r = R::V::splat(s.radius);
+                let (lo, hi) = ((s.center - r).to_array(), (s.center + r).to_array());
+                Bounds {
+                    min: R::V::from_array(lo.map(R::next_down)),
+                    max: R::V::from_array(hi.map(R::next_up)),
+                }
+            }
             Primitive::Triangle(t) => t.p.iter().fold(Bounds::EMPTY, |b, &p| b.with_point(p)),
         }
     }
+}
+
+/// A primitive's hit before completion: distance, and barycentrics for a triangle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PrimitiveHit<R: Real> {
+    /// Distance along the ray.
+    pub t: R,
+    /// Barycentric weights (triangles).
+    pub b: Option<[R; 3]>,
 }
 
 /// Work done by traversals, summed per thread and reported by `--stats`.
@@ -53,8 +66,8 @@ impl std::ops::AddAssign for TraversalCounts {
 }
 
 #[derive(Debug, Clone, Copy)]
-struct Node {
-    bounds: Bounds,
+struct Node<R: Real> {
+    bounds: Bounds<R>,
     /// Leaf: index of the first primitive. Interior: index of the second child.
     offset: u32,
     /// Leaf: number of primitives (> 0). Interior: 0.
@@ -65,9 +78,9 @@ struct Node {
 
 /// The hierarchy and the primitives in leaf order.
 #[derive(Debug, Clone)]
-pub struct Bvh {
-    nodes: Vec<Node>,
-    primitives: Vec<Primitive>,
+pub struct Bvh<R: Real> {
+    nodes: Vec<Node<R>>,
+    primitives: Vec<Primitive<R>>,
     skipped_degenerate: usize,
 }
 
@@ -81,25 +94,28 @@ const MAX_SAH_DEPTH: usize = 32;
 /// Cost of a node box test relative to a primitive test, in the SAH.
 const TRAVERSAL_COST: f64 = 0.5;
 
-struct BuildItem {
-    bounds: Bounds,
-    centroid: DVec3,
-    prim: Primitive,
+struct BuildItem<R: Real> {
+    bounds: Bounds<R>,
+    centroid: R::V,
+    prim: Primitive<R>,
 }
 
-impl Bvh {
+impl<R: Real> Bvh<R> {
     /// Build over all spheres and triangles of `scene` (which must have passed
-    /// [`Scene::validate`]). Zero-area triangles are left out: no ray can hit them.
-    pub fn build(scene: &Scene) -> Bvh {
-        let mut items: Vec<BuildItem> = Vec::new();
+    /// [`Scene::validate`]), rounded to `R`. Triangles of zero area in `R` (degenerate ones,
+    /// and ones whose vertices round together) are left out: no ray can hit them.
+    pub fn build(scene: &Scene) -> Bvh<R> {
+        let mut items: Vec<BuildItem<R>> = Vec::new();
         let mut skipped_degenerate = 0;
         for s in &scene.spheres {
-            items.push(BuildItem::new(Primitive::Sphere(*s)));
+            items.push(BuildItem::new(Primitive::Sphere(SphereGeom::new(s))));
         }
         for t in &scene.triangles {
             let geom = TriangleGeom {
-                p: t.vertices.map(|i| scene.vertices[i as usize]),
-                n: t.normals.map(|n| n.map(|i| scene.normals[i as usize])),
+                p: t.vertices
+                    .map(|i| R::V::from_dvec3(scene.vertices[i as usize])),
+                n: t.normals
+                    .map(|n| n.map(|i| R::V::from_dvec3(scene.normals[i as usize]))),
                 material: t.material,
             };
             if geom.is_degenerate() {
@@ -112,11 +128,11 @@ impl Bvh {
     }
 
     /// Build over an explicit primitive list (tests, benchmarks).
-    pub fn from_primitives(prims: Vec<Primitive>) -> Bvh {
+    pub fn from_primitives(prims: Vec<Primitive<R>>) -> Bvh<R> {
         Bvh::from_items(prims.into_iter().map(BuildItem::new).collect(), 0)
     }
 
-    fn from_items(mut items: Vec<BuildItem>, skipped_degenerate: usize) -> Bvh {
+    fn from_items(mut items: Vec<BuildItem<R>>, skipped_degenerate: usize) -> Bvh<R> {
         let mut nodes = Vec::with_capacity(2 * items.len().max(1));
         if !items.is_empty() {
             build_node(&mut items, 0, 0, &mut nodes);
@@ -146,16 +162,32 @@ impl Bvh {
     /// The closest hit in `(0, t_max)`.
     pub fn closest_hit(
         &self,
-        ray: &TraceRay,
-        t_max: f64,
+        ray: &TraceRay<R>,
+        t_max: R,
         counts: &mut TraversalCounts,
-    ) -> Option<SurfaceHit> {
+    ) -> Option<SurfaceHit<R>> {
+        let (index, hit) = self.closest(ray, t_max, counts)?;
+        Some(match (&self.primitives[index], hit.b) {
+            (Primitive::Sphere(s), _) => s.complete(ray.origin, ray.dir, hit.t),
+            (Primitive::Triangle(tri), Some(b)) => tri.complete(&TriangleHit { t: hit.t, b }),
+            (Primitive::Triangle(_), None) => unreachable!("triangle hits carry barycentrics"),
+        })
+    }
+
+    /// The closest hit's primitive index (in leaf order) and distance, without completing it:
+    /// what the property tests compare with brute force.
+    pub fn closest(
+        &self,
+        ray: &TraceRay<R>,
+        t_max: R,
+        counts: &mut TraversalCounts,
+    ) -> Option<(usize, PrimitiveHit<R>)> {
         let mut best_t = t_max;
-        let mut best: Option<(usize, Option<[f64; 3]>)> = None;
+        let mut best: Option<(usize, Option<[R; 3]>)> = None;
         self.traverse(ray, counts, |prim_index, prim| {
             match prim {
                 Primitive::Sphere(s) => {
-                    if let Some(t) = sphere::intersect(s, ray.origin, ray.dir, best_t) {
+                    if let Some(t) = s.intersect(ray.origin, ray.dir, best_t) {
                         best_t = t;
                         best = Some((prim_index, None));
                     }
@@ -170,21 +202,20 @@ impl Bvh {
             (false, best_t)
         });
         let (index, b) = best?;
-        Some(match (&self.primitives[index], b) {
-            (Primitive::Sphere(s), _) => sphere::complete(s, ray.origin, ray.dir, best_t),
-            (Primitive::Triangle(tri), Some(b)) => {
-                tri.complete(&super::geom::triangle::TriangleHit { t: best_t, b })
-            }
-            (Primitive::Triangle(_), None) => unreachable!("triangle hits carry barycentrics"),
-        })
+        Some((index, PrimitiveHit { t: best_t, b }))
+    }
+
+    /// The primitives in leaf order.
+    pub fn primitives(&self) -> &[Primitive<R>] {
+        &self.primitives
     }
 
     /// Whether anything lies on the ray in `(0, t_max)`.
-    pub fn any_hit(&self, ray: &TraceRay, t_max: f64, counts: &mut TraversalCounts) -> bool {
+    pub fn any_hit(&self, ray: &TraceRay<R>, t_max: R, counts: &mut TraversalCounts) -> bool {
         let mut found = false;
         self.traverse(ray, counts, |_, prim| {
             found = match prim {
-                Primitive::Sphere(s) => sphere::intersect(s, ray.origin, ray.dir, t_max).is_some(),
+                Primitive::Sphere(s) => s.intersect(ray.origin, ray.dir, t_max).is_some(),
                 Primitive::Triangle(tri) => tri.intersect(ray, t_max).is_some(),
             };
             (found, t_max)
@@ -199,19 +230,19 @@ impl Bvh {
     #[inline]
     fn traverse(
         &self,
-        ray: &TraceRay,
+        ray: &TraceRay<R>,
         counts: &mut TraversalCounts,
-        mut visit: impl FnMut(usize, &Primitive) -> (bool, f64),
+        mut visit: impl FnMut(usize, &Primitive<R>) -> (bool, R),
     ) {
         let Some(root) = self.nodes.first() else {
             return;
         };
-        let mut t_limit = f64::INFINITY;
+        let mut t_limit = R::INFINITY;
         counts.node_tests += 1;
         if root.bounds.hit(ray, t_limit).is_none() {
             return;
         }
-        let mut stack = [(0u32, 0.0f64); 2 * MAX_SAH_DEPTH];
+        let mut stack = [(0u32, R::ZERO); 2 * MAX_SAH_DEPTH];
         let mut top = 0usize;
         let mut current = 0usize;
         loop {
@@ -266,8 +297,8 @@ impl Bvh {
     }
 }
 
-impl BuildItem {
-    fn new(prim: Primitive) -> BuildItem {
+impl<R: Real> BuildItem<R> {
+    fn new(prim: Primitive<R>) -> BuildItem<R> {
         let bounds = prim.bounds();
         BuildItem {
             bounds,
@@ -279,7 +310,12 @@ impl BuildItem {
 
 /// Build the subtree over `items`, which sit at `base` in the whole primitive array and are
 /// reordered in place into leaf order, appending its nodes depth-first (its root first).
-fn build_node(items: &mut [BuildItem], base: usize, depth: usize, nodes: &mut Vec<Node>) {
+fn build_node<R: Real>(
+    items: &mut [BuildItem<R>],
+    base: usize,
+    depth: usize,
+    nodes: &mut Vec<Node<R>>,
+) {
     let bounds = items.iter().fold(Bounds::EMPTY, |b, i| b.union(i.bounds));
     let index = nodes.len();
     nodes.push(Node {
@@ -310,11 +346,11 @@ fn build_node(items: &mut [BuildItem], base: usize, depth: usize, nodes: &mut Ve
 }
 
 /// Turn node `index` into an interior node split at `mid` and build both children.
-fn finish_interior(
-    items: &mut [BuildItem],
+fn finish_interior<R: Real>(
+    items: &mut [BuildItem<R>],
     base: usize,
     depth: usize,
-    nodes: &mut Vec<Node>,
+    nodes: &mut Vec<Node<R>>,
     index: usize,
     (axis, mid): (usize, usize),
 ) {
@@ -328,11 +364,12 @@ fn finish_interior(
 
 /// Choose (axis, split index) by the binned SAH, partitioning `items` in place; `None` when a
 /// leaf is cheaper or the centroids do not spread.
-fn sah_split(items: &mut [BuildItem], bounds: &Bounds) -> Option<(usize, usize)> {
+fn sah_split<R: Real>(items: &mut [BuildItem<R>], bounds: &Bounds<R>) -> Option<(usize, usize)> {
     let cb = items
         .iter()
-        .fold(Bounds::EMPTY, |b, i| b.with_point(i.centroid));
-    let extent = cb.max - cb.min;
+        .fold(Bounds::<R>::EMPTY, |b, i| b.with_point(i.centroid));
+    let extent = (cb.max - cb.min).to_dvec3();
+    let cb_min = cb.min.to_dvec3();
     let axis = if extent.x >= extent.y && extent.x >= extent.z {
         0
     } else if extent.y >= extent.z {
@@ -343,8 +380,8 @@ fn sah_split(items: &mut [BuildItem], bounds: &Bounds) -> Option<(usize, usize)>
     if extent[axis] <= 0.0 {
         return None;
     }
-    let bin_of = |c: DVec3| {
-        let f = (c[axis] - cb.min[axis]) / extent[axis];
+    let bin_of = |c: R::V| {
+        let f = (c.to_array()[axis].to_f64() - cb_min[axis]) / extent[axis];
         ((f * BINS as f64) as usize).min(BINS - 1)
     };
     let mut bin_bounds = [Bounds::EMPTY; BINS];
@@ -402,7 +439,7 @@ fn sah_split(items: &mut [BuildItem], bounds: &Bounds) -> Option<(usize, usize)>
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::trace::geom::triangle::TriangleGeom;
+    use glam::DVec3;
 
     /// A seeded xorshift so the test needs no RNG state beyond a u64.
     fn rng(seed: &mut u64) -> f64 {
@@ -412,12 +449,12 @@ mod tests {
         (*seed >> 11) as f64 / (1u64 << 53) as f64
     }
 
-    fn random_scene(seed: &mut u64, n: usize) -> Vec<Primitive> {
+    fn random_scene(seed: &mut u64, n: usize) -> Vec<Primitive<f64>> {
         let mut v = Vec::new();
         for k in 0..n {
             let c = DVec3::new(rng(seed), rng(seed), rng(seed)) * 20.0 - 10.0;
             if k % 3 == 0 {
-                v.push(Primitive::Sphere(Sphere {
+                v.push(Primitive::Sphere(SphereGeom {
                     center: c,
                     radius: 0.2 + rng(seed),
                     material: k as u32,
@@ -435,14 +472,14 @@ mod tests {
         v
     }
 
-    fn brute_force(prims: &[Primitive], ray: &TraceRay) -> Option<(f64, u32)> {
+    fn brute_force(prims: &[Primitive<f64>], ray: &TraceRay<f64>) -> Option<(f64, u32)> {
         let mut best: Option<(f64, u32)> = None;
         for p in prims {
             let limit = best.map_or(f64::INFINITY, |b| b.0);
             let hit = match p {
-                Primitive::Sphere(s) => {
-                    sphere::intersect(s, ray.origin, ray.dir, limit).map(|t| (t, s.material))
-                }
+                Primitive::Sphere(s) => s
+                    .intersect(ray.origin, ray.dir, limit)
+                    .map(|t| (t, s.material)),
                 Primitive::Triangle(t) => t.intersect(ray, limit).map(|h| (h.t, t.material)),
             };
             if hit.is_some() {
@@ -482,7 +519,7 @@ mod tests {
 
     #[test]
     fn axis_parallel_rays_and_empty_scene() {
-        let bvh = Bvh::from_primitives(Vec::new());
+        let bvh = Bvh::<f64>::from_primitives(Vec::new());
         let mut c = TraversalCounts::default();
         let ray = TraceRay::new(DVec3::ZERO, DVec3::Z);
         assert!(bvh.closest_hit(&ray, f64::INFINITY, &mut c).is_none());

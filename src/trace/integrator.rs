@@ -13,6 +13,10 @@
 //! sphere insides are seen from inside); hard shadows from every primitive; Snell refraction with
 //! η = 1/ior entering and ior leaving (decided by the geometric normal), no Fresnel term, nothing
 //! added on total internal reflection. The primary ray is depth 0.
+//!
+//! Geometry (intersection, hit points, spawned origins) is in the render's precision `R`; the
+//! shading arithmetic (lights, Snell, Phong) is in `f64` on the converted normals and
+//! directions, so the two precisions differ only where rounding decides what is hit.
 
 use glam::DVec3;
 
@@ -20,57 +24,63 @@ use super::bvh::Bvh;
 use super::geom::SurfaceHit;
 use super::geom::ray::TraceRay;
 use super::plan::{MaterialPlan, Plan};
+use super::real::{Real, Vector};
 use super::scene::Rgb;
 use super::stats::RayCounts;
 
 /// Traces rays through one scene.
 #[derive(Debug, Clone, Copy)]
-pub struct Integrator<'a> {
+pub struct Integrator<'a, R: Real> {
     /// The effects to simulate.
     pub plan: &'a Plan,
     /// The geometry.
-    pub bvh: &'a Bvh,
+    pub bvh: &'a Bvh<R>,
 }
 
-impl Integrator<'_> {
+impl<R: Real> Integrator<'_, R> {
     /// The colour seen along a camera ray (unit `dir`), counting it as primary.
     pub fn primary(&self, origin: DVec3, dir: DVec3, counts: &mut RayCounts) -> Rgb {
         counts.primary += 1;
-        self.radiance(&TraceRay::new(origin, dir), 0, counts)
+        self.radiance(dir, R::V::from_dvec3(origin), 0, counts)
     }
 
-    fn radiance(&self, ray: &TraceRay, depth: u32, counts: &mut RayCounts) -> Rgb {
+    /// The colour along the ray from `origin` (already in `R`: a spawned origin is exact there)
+    /// in unit direction `dir_f64`.
+    fn radiance(&self, dir_f64: DVec3, origin: R::V, depth: u32, counts: &mut RayCounts) -> Rgb {
+        let ray = TraceRay::<R>::new(origin, R::V::from_dvec3(dir_f64));
         let Some(hit) = self
             .bvh
-            .closest_hit(ray, f64::INFINITY, &mut counts.traversal)
+            .closest_hit(&ray, R::INFINITY, &mut counts.traversal)
         else {
             return self.plan.background;
         };
         let m = &self.plan.materials[hit.material as usize];
+        let d = dir_f64;
+        let shading = hit.shading_normal.to_dvec3();
         // N faces the incoming ray.
-        let n = if hit.shading_normal.dot(ray.dir) > 0.0 {
-            -hit.shading_normal
+        let n = if shading.dot(d) > 0.0 {
+            -shading
         } else {
-            hit.shading_normal
+            shading
         };
         let mut color = m.ambient.unwrap_or(Rgb::ZERO);
         if m.lit {
-            color += self.direct(&hit, m, n, -ray.dir, counts);
+            color += self.direct(&hit, m, n, -d, counts);
         }
         if depth < self.plan.max_depth {
             if let Some(ks) = m.reflect {
-                let r = ray.dir - 2.0 * ray.dir.dot(n) * n;
+                let r = d - 2.0 * d.dot(n) * n;
                 counts.reflection += 1;
-                let origin = hit.surface.offset_origin(r);
-                color += ks * self.radiance(&TraceRay::new(origin, r), depth + 1, counts);
+                let origin = hit.surface.offset_origin(R::V::from_dvec3(r));
+                color += ks * self.radiance(r, origin, depth + 1, counts);
             }
             if let Some((kt, ior)) = m.refract {
-                let entering = ray.dir.dot(hit.surface.normal) < 0.0;
+                let entering = d.dot(hit.surface.normal.to_dvec3()) < 0.0;
                 let eta = if entering { 1.0 / ior } else { ior };
-                if let Some(t) = refract(ray.dir, n, eta) {
+                if let Some(t) = refract(d, n, eta) {
                     counts.refraction += 1;
-                    let origin = hit.surface.offset_origin(t);
-                    color += kt * self.radiance(&TraceRay::new(origin, t), depth + 1, counts);
+                    let origin = hit.surface.offset_origin(R::V::from_dvec3(t));
+                    color += kt * self.radiance(t, origin, depth + 1, counts);
                 }
             }
         }
@@ -81,14 +91,14 @@ impl Integrator<'_> {
     /// lights that deliver something and face the surface.
     fn direct(
         &self,
-        hit: &SurfaceHit,
+        hit: &SurfaceHit<R>,
         m: &MaterialPlan,
         n: DVec3,
         v: DVec3,
         counts: &mut RayCounts,
     ) -> Rgb {
         let mut sum = Rgb::ZERO;
-        let p = hit.surface.p;
+        let p = hit.surface.p.to_dvec3();
         for light in &self.plan.lights {
             let Some(inc) = light.incidence(p) else {
                 continue;
@@ -101,14 +111,15 @@ impl Integrator<'_> {
             counts.shadow += 1;
             let blocked = match inc.position {
                 Some(pos) => {
-                    let (o, d, t_max) = hit.surface.ray_to(pos);
+                    let (o, d, t_max) = hit.surface.ray_to(R::V::from_dvec3(pos));
                     self.bvh
                         .any_hit(&TraceRay::new(o, d), t_max, &mut counts.traversal)
                 }
                 None => {
+                    let l = R::V::from_dvec3(l);
                     let o = hit.surface.offset_origin(l);
                     self.bvh
-                        .any_hit(&TraceRay::new(o, l), f64::INFINITY, &mut counts.traversal)
+                        .any_hit(&TraceRay::new(o, l), R::INFINITY, &mut counts.traversal)
                 }
             };
             if blocked {

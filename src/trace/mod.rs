@@ -11,6 +11,7 @@ pub mod integrator;
 pub mod light;
 pub mod parse;
 pub mod plan;
+pub mod real;
 pub mod render;
 pub mod scene;
 pub mod spawn;

@@ -14,6 +14,7 @@ use super::bvh::Bvh;
 use super::film::Film;
 use super::integrator::Integrator;
 use super::plan::Plan;
+use super::real::{Precision, Real};
 use super::scene::{Scene, SceneError};
 use super::stats::RayCounts;
 use crate::project::{Camera, CameraError};
@@ -47,6 +48,8 @@ pub struct RenderOptions<'a> {
     pub threads: Option<usize>,
     /// Called from worker threads with (pixels done, pixels total) after each tile.
     pub progress: Option<&'a (dyn Fn(u64, u64) + Sync)>,
+    /// The floating-point type of the geometry (BVH, intersections, spawned rays).
+    pub precision: Precision,
 }
 
 impl std::fmt::Debug for RenderOptions<'_> {
@@ -54,6 +57,7 @@ impl std::fmt::Debug for RenderOptions<'_> {
         f.debug_struct("RenderOptions")
             .field("threads", &self.threads)
             .field("progress", &self.progress.is_some())
+            .field("precision", &self.precision)
             .finish()
     }
 }
@@ -84,14 +88,21 @@ pub struct Rendered {
     pub bvh_size: (usize, usize, usize),
 }
 
-/// Render `scene`.
+/// Render `scene` in the precision `opts` asks for.
 pub fn render(scene: &Scene, opts: &RenderOptions<'_>) -> Result<Rendered, RenderError> {
+    match opts.precision {
+        Precision::F32 => render_in::<f32>(scene, opts),
+        Precision::F64 => render_in::<f64>(scene, opts),
+    }
+}
+
+fn render_in<R: Real>(scene: &Scene, opts: &RenderOptions<'_>) -> Result<Rendered, RenderError> {
     scene.validate()?;
     let start = Instant::now();
     let plan = Plan::new(scene);
     let plan_time = start.elapsed();
     let start = Instant::now();
-    let bvh = Bvh::build(scene);
+    let bvh = Bvh::<R>::build(scene);
     let bvh_time = start.elapsed();
     let (w, h) = (scene.film.width, scene.film.height);
     let c = &scene.camera;
@@ -132,8 +143,8 @@ pub fn render(scene: &Scene, opts: &RenderOptions<'_>) -> Result<Rendered, Rende
 }
 
 /// Trace every tile in parallel and assemble the pixels in row-major order.
-fn trace_tiles(
-    integrator: &Integrator<'_>,
+fn trace_tiles<R: Real>(
+    integrator: &Integrator<'_, R>,
     camera: &Camera,
     w: u32,
     h: u32,

@@ -22,8 +22,15 @@ fn scene() -> Scene {
     }
 }
 
+/// Renders in `f64`: the hand-computed pixels below sit exactly on level boundaries
+/// (0.6·255 = 153), where `f32`'s hit points round either way; `f32` is held to `f64` within one
+/// level by `trace::hard_cases`.
 fn run(scene: &Scene) -> Rendered {
-    render(scene, &RenderOptions::default()).unwrap()
+    let opts = RenderOptions {
+        precision: Precision::F64,
+        ..RenderOptions::default()
+    };
+    render(scene, &opts).unwrap()
 }
 
 /// The camera's ray direction through pixel (i, j), from the format's formula (§4), for the

@@ -8,17 +8,9 @@
 //! a light at a finite distance stop a small *fraction* short of it ([`SHADOW_EPSILON`]), which is
 //! scale-free.
 
-use glam::DVec3;
+use super::real::{Real, Vector};
 
-/// Unit roundoff of `f64` (half the machine epsilon).
-const UNIT_ROUNDOFF: f64 = f64::EPSILON * 0.5;
-
-/// γ(n) = nu / (1 − nu): the bound on the relative error of n chained `f64` operations
-/// (Higham; pbrt-v4 `gamma`).
-pub const fn gamma(n: u32) -> f64 {
-    let nu = n as f64 * UNIT_ROUNDOFF;
-    nu / (1.0 - nu)
-}
+pub use super::real::gamma;
 
 /// Fraction of a shadow segment left out at the light's end (pbrt-v4's `ShadowEpsilon`), so the
 /// light's own position is never counted as a blocker.
@@ -26,60 +18,59 @@ pub const SHADOW_EPSILON: f64 = 1e-4;
 
 /// A surface point with its rounding-error bound and geometric normal: what a ray is spawned from.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SurfacePoint {
+pub struct SurfacePoint<R: Real> {
     /// The computed hit point.
-    pub p: DVec3,
+    pub p: R::V,
     /// Per-axis bound on |computed − exact|.
-    pub error: DVec3,
+    pub error: R::V,
     /// Unit geometric normal (either orientation).
-    pub normal: DVec3,
+    pub normal: R::V,
 }
 
-impl SurfacePoint {
+impl<R: Real> SurfacePoint<R> {
     /// The origin for a ray leaving in direction `w`: offset along the normal, toward `w`'s side,
     /// by the error bound projected on the normal, each coordinate rounded away from the surface.
-    pub fn offset_origin(&self, w: DVec3) -> DVec3 {
+    pub fn offset_origin(&self, w: R::V) -> R::V {
         let d = self.normal.abs().dot(self.error);
         let mut offset = self.normal * d;
-        if w.dot(self.normal) < 0.0 {
+        if w.dot(self.normal) < R::ZERO {
             offset = -offset;
         }
-        let mut po = self.p + offset;
+        let mut po = (self.p + offset).to_array();
+        let offset = offset.to_array();
         for axis in 0..3 {
-            if offset[axis] > 0.0 {
+            if offset[axis] > R::ZERO {
                 po[axis] = po[axis].next_up();
-            } else if offset[axis] < 0.0 {
+            } else if offset[axis] < R::ZERO {
                 po[axis] = po[axis].next_down();
             }
         }
-        po
+        R::V::from_array(po)
     }
 
-    /// A ray toward `target` (a point light): unit direction, and the distance at which to stop,
-    /// just short of the target.
-    pub fn ray_to(&self, target: DVec3) -> (DVec3, DVec3, f64) {
+    /// A ray toward `target` (a point light): origin, unit direction, and the distance at which
+    /// to stop, just short of the target.
+    pub fn ray_to(&self, target: R::V) -> (R::V, R::V, R) {
         let towards = target - self.p;
         let origin = self.offset_origin(towards);
         let d = target - origin;
         let dist = d.length();
-        (origin, d / dist, dist * (1.0 - SHADOW_EPSILON))
+        (
+            origin,
+            d / dist,
+            dist * (R::ONE - R::from_f64(SHADOW_EPSILON)),
+        )
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn gamma_matches_its_definition() {
-        let u = f64::EPSILON / 2.0;
-        assert_eq!(gamma(5), 5.0 * u / (1.0 - 5.0 * u));
-        assert!(gamma(1) > 1.1e-16 && gamma(1) < 1.2e-16);
-    }
+    use glam::{DVec3, Vec3};
 
     #[test]
     fn offset_moves_to_the_leaving_side_and_past_the_bound() {
-        let sp = SurfacePoint {
+        let sp = SurfacePoint::<f64> {
             p: DVec3::new(1.0, 2.0, 3.0),
             error: DVec3::splat(1e-10),
             normal: DVec3::Z,
@@ -93,14 +84,14 @@ mod tests {
 
     #[test]
     fn ray_to_stops_short_of_the_target() {
-        let sp = SurfacePoint {
-            p: DVec3::ZERO,
-            error: DVec3::ZERO,
-            normal: DVec3::Y,
+        let sp = SurfacePoint::<f32> {
+            p: Vec3::ZERO,
+            error: Vec3::ZERO,
+            normal: Vec3::Y,
         };
-        let (o, d, t_max) = sp.ray_to(DVec3::new(0.0, 4.0, 0.0));
-        assert_eq!(o, DVec3::ZERO);
-        assert_eq!(d, DVec3::Y);
-        assert_eq!(t_max, 4.0 * (1.0 - SHADOW_EPSILON));
+        let (o, d, t_max) = sp.ray_to(Vec3::new(0.0, 4.0, 0.0));
+        assert_eq!(o, Vec3::ZERO);
+        assert_eq!(d, Vec3::Y);
+        assert_eq!(t_max, 4.0 * (1.0 - SHADOW_EPSILON as f32));
     }
 }

@@ -1,21 +1,24 @@
 //! The tracer against the course: the four reference renders reproduced (≥ 99% of pixels within
-//! ±2 levels in every channel), and every official scene of both syntaxes read and rendered.
+//! ±2 levels in every channel) in both precisions, and every official scene of both syntaxes read
+//! and rendered.
 
 use std::path::Path;
 
 use toolkit::trace::parse::{self, Options};
+use toolkit::trace::real::Precision;
 use toolkit::trace::render::{RenderOptions, render};
 use toolkit::trace::scene::FilmSize;
 
 use crate::shared_dir;
 
 /// (fraction within ±2 in all channels, fraction exact) of our render of `scene` against `png`.
-fn match_reference(scene: &Path, png: &Path) -> (f64, f64) {
+fn match_reference(scene: &Path, png: &Path, precision: Precision) -> (f64, f64) {
     let parsed = parse::read_scene(scene, Options::default()).unwrap();
-    let ours = render(&parsed.scene, &RenderOptions::default())
-        .unwrap()
-        .film
-        .to_rgb8();
+    let opts = RenderOptions {
+        precision,
+        ..RenderOptions::default()
+    };
+    let ours = render(&parsed.scene, &opts).unwrap().film.to_rgb8();
     let reference = image::open(png).unwrap().to_rgb8();
     assert_eq!(
         ours.dimensions(),
@@ -52,20 +55,23 @@ fn reference_renders_are_reproduced() {
             } else {
                 scene.replace(".scn", ".txt")
             };
-            let (close, exact) = match_reference(
-                &scenes.join(dir).join(&file),
-                &scenes.join("reference").join(format!("{name}.png")),
-            );
-            eprintln!(
-                "{dir}/{file}: {:.3}% within ±2, {:.3}% exact",
-                close * 100.0,
-                exact * 100.0
-            );
-            assert!(
-                close >= 0.99,
-                "{dir}/{file}: only {:.3}% within ±2",
-                close * 100.0
-            );
+            for precision in [Precision::F32, Precision::F64] {
+                let (close, exact) = match_reference(
+                    &scenes.join(dir).join(&file),
+                    &scenes.join("reference").join(format!("{name}.png")),
+                    precision,
+                );
+                eprintln!(
+                    "{dir}/{file} {precision}: {:.3}% within ±2, {:.3}% exact",
+                    close * 100.0,
+                    exact * 100.0
+                );
+                assert!(
+                    close >= 0.99,
+                    "{dir}/{file} {precision}: only {:.3}% within ±2",
+                    close * 100.0
+                );
+            }
         }
     }
 }

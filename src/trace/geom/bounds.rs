@@ -1,27 +1,26 @@
 //! Axis-aligned bounding boxes and the ray–slab test the BVH traverses with.
 
-use glam::DVec3;
-
 use super::ray::TraceRay;
+use crate::trace::real::{Real, Vector, gamma};
 
 /// An axis-aligned box; [`Bounds::EMPTY`] contains nothing and is the identity of `union`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Bounds {
+pub struct Bounds<R: Real> {
     /// Minimum corner.
-    pub min: DVec3,
+    pub min: R::V,
     /// Maximum corner.
-    pub max: DVec3,
+    pub max: R::V,
 }
 
-impl Bounds {
+impl<R: Real> Bounds<R> {
     /// The empty box.
-    pub const EMPTY: Bounds = Bounds {
-        min: DVec3::INFINITY,
-        max: DVec3::NEG_INFINITY,
+    pub const EMPTY: Bounds<R> = Bounds {
+        min: R::V::INFINITY,
+        max: R::V::NEG_INFINITY,
     };
 
     /// The smallest box holding both.
-    pub fn union(self, other: Bounds) -> Bounds {
+    pub fn union(self, other: Bounds<R>) -> Bounds<R> {
         Bounds {
             min: self.min.min(other.min),
             max: self.max.max(other.max),
@@ -29,7 +28,7 @@ impl Bounds {
     }
 
     /// The smallest box holding `self` and `p`.
-    pub fn with_point(self, p: DVec3) -> Bounds {
+    pub fn with_point(self, p: R::V) -> Bounds<R> {
         Bounds {
             min: self.min.min(p),
             max: self.max.max(p),
@@ -37,13 +36,13 @@ impl Bounds {
     }
 
     /// The centre (meaningless for the empty box).
-    pub fn centroid(&self) -> DVec3 {
-        (self.min + self.max) * 0.5
+    pub fn centroid(&self) -> R::V {
+        (self.min + self.max) * R::from_f64(0.5)
     }
 
     /// Surface area, 0 for the empty box (the SAH's cost weight).
     pub fn area(&self) -> f64 {
-        let d = self.max - self.min;
+        let d = (self.max - self.min).to_dvec3();
         if d.min_element() < 0.0 {
             0.0
         } else {
@@ -58,39 +57,33 @@ impl Bounds {
     /// takes a separate path: 0·∞ = NaN there when it starts exactly on that slab's plane, and the
     /// slab then does not constrain it (on the face counts as inside).
     #[inline]
-    pub fn hit(&self, ray: &TraceRay, t_max: f64) -> Option<f64> {
+    pub fn hit(&self, ray: &TraceRay<R>, t_max: R) -> Option<R> {
         let t0 = (self.min - ray.origin) * ray.inv_dir;
         let t1 = (self.max - ray.origin) * ray.inv_dir;
         let (near, far) = if ray.axis_parallel {
             (
-                nan_to(t0, f64::NEG_INFINITY).min(nan_to(t1, f64::NEG_INFINITY)),
-                nan_to(t0, f64::INFINITY).max(nan_to(t1, f64::INFINITY)),
+                t0.nan_to(R::NEG_INFINITY).min(t1.nan_to(R::NEG_INFINITY)),
+                t0.nan_to(R::INFINITY).max(t1.nan_to(R::INFINITY)),
             )
         } else {
             (t0.min(t1), t0.max(t1))
         };
-        let far = far * FAR_SCALE;
-        let t_near = near.x.max(near.y).max(near.z).max(0.0);
-        let t_far = far.x.min(far.y).min(far.z).min(t_max);
+        // 1 + 2γ(3), the robust slab test's enlargement of far distances.
+        let far = far * (R::ONE + R::from_f64(2.0) * gamma::<R>(3));
+        let t_near = near.max_element().max(R::ZERO);
+        let t_far = far.min_element().min(t_max);
         (t_near <= t_far).then_some(t_near)
     }
 }
 
-#[inline]
-fn nan_to(v: DVec3, replacement: f64) -> DVec3 {
-    DVec3::select(v.is_nan_mask(), DVec3::splat(replacement), v)
-}
-
-/// 1 + 2γ(3), the robust slab test's enlargement of far distances.
-const FAR_SCALE: f64 = 1.0 + 2.0 * super::super::spawn::gamma(3);
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use glam::DVec3;
 
     #[test]
     fn slab_test_hits_misses_and_grazes() {
-        let b = Bounds {
+        let b = Bounds::<f64> {
             min: DVec3::splat(-1.0),
             max: DVec3::splat(1.0),
         };
@@ -108,6 +101,6 @@ mod tests {
         );
         assert!(b.hit(&tilted, f64::INFINITY).is_some());
         assert_eq!(b.area(), 24.0);
-        assert_eq!(Bounds::EMPTY.area(), 0.0);
+        assert_eq!(Bounds::<f32>::EMPTY.area(), 0.0);
     }
 }

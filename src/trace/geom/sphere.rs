@@ -3,66 +3,89 @@
 //! the discriminant from the perpendicular distance of the centre to the ray, the near root as
 //! c/q, so neither a small sphere far away nor a large sphere close by loses its digits.
 
-use glam::DVec3;
-
 use super::SurfaceHit;
-use crate::trace::scene::Sphere;
-use crate::trace::spawn::{SurfacePoint, gamma};
+use crate::trace::real::{Real, Vector, gamma};
+use crate::trace::scene::{MaterialId, Sphere};
+use crate::trace::spawn::SurfacePoint;
 
-/// The smallest t in `(0, t_max)` at which `origin + t·dir` (unit `dir`) meets the sphere.
-#[inline]
-pub fn intersect(sphere: &Sphere, origin: DVec3, dir: DVec3, t_max: f64) -> Option<f64> {
-    let r = sphere.radius;
-    let f = origin - sphere.center;
-    let b = -f.dot(dir);
-    // Perpendicular offset of the centre from the ray's line, and the discriminant as a product.
-    let l = (f + b * dir).length();
-    let disc = (r - l) * (r + l);
-    if disc < 0.0 {
-        return None;
-    }
-    let fl = f.length();
-    let c = (fl - r) * (fl + r);
-    let q = b + disc.sqrt().copysign(b);
-    if q == 0.0 {
-        // b = 0 and a tangent line: the ray starts at the touching point.
-        return None;
-    }
-    let (t0, t1) = {
-        let (a, b) = (c / q, q);
-        if a <= b { (a, b) } else { (b, a) }
-    };
-    if t0 > 0.0 && t0 < t_max {
-        Some(t0)
-    } else if t1 > 0.0 && t1 < t_max {
-        Some(t1)
-    } else {
-        None
-    }
+/// A sphere in the render's precision.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SphereGeom<R: Real> {
+    /// Centre.
+    pub center: R::V,
+    /// Radius (positive).
+    pub radius: R,
+    /// Material.
+    pub material: MaterialId,
 }
 
-/// Complete the hit at `t`: the point re-projected onto the sphere (pbrt-v4 `Sphere`, so the
-/// error bound does not grow with t), its bound, and the outward normal.
-pub fn complete(sphere: &Sphere, origin: DVec3, dir: DVec3, t: f64) -> SurfaceHit {
-    let raw = origin + t * dir - sphere.center;
-    let local = raw * (sphere.radius / raw.length());
-    let p = sphere.center + local;
-    let error = gamma(5) * (local.abs() + sphere.center.abs());
-    let normal = local / sphere.radius;
-    SurfaceHit {
-        t,
-        surface: SurfacePoint { p, error, normal },
-        shading_normal: normal,
-        material: sphere.material,
+impl<R: Real> SphereGeom<R> {
+    /// The scene's sphere, rounded to `R`.
+    pub fn new(s: &Sphere) -> SphereGeom<R> {
+        SphereGeom {
+            center: R::V::from_dvec3(s.center),
+            radius: R::from_f64(s.radius),
+            material: s.material,
+        }
+    }
+
+    /// The smallest t in `(0, t_max)` at which `origin + t·dir` (unit `dir`) meets the sphere.
+    #[inline]
+    pub fn intersect(&self, origin: R::V, dir: R::V, t_max: R) -> Option<R> {
+        let r = self.radius;
+        let f = origin - self.center;
+        let b = -f.dot(dir);
+        // Perpendicular offset of the centre from the ray's line, and the discriminant as a
+        // product.
+        let l = (f + b * dir).length();
+        let disc = (r - l) * (r + l);
+        if disc < R::ZERO {
+            return None;
+        }
+        let fl = f.length();
+        let c = (fl - r) * (fl + r);
+        let q = b + disc.sqrt().copysign(b);
+        if q == R::ZERO {
+            // b = 0 and a tangent line: the ray starts at the touching point.
+            return None;
+        }
+        let (t0, t1) = {
+            let (a, b) = (c / q, q);
+            if a <= b { (a, b) } else { (b, a) }
+        };
+        if t0 > R::ZERO && t0 < t_max {
+            Some(t0)
+        } else if t1 > R::ZERO && t1 < t_max {
+            Some(t1)
+        } else {
+            None
+        }
+    }
+
+    /// Complete the hit at `t`: the point re-projected onto the sphere (pbrt-v4 `Sphere`, so the
+    /// error bound does not grow with t), its bound, and the outward normal.
+    pub fn complete(&self, origin: R::V, dir: R::V, t: R) -> SurfaceHit<R> {
+        let raw = origin + t * dir - self.center;
+        let local = raw * (self.radius / raw.length());
+        let p = self.center + local;
+        let error = (local.abs() + self.center.abs()) * gamma::<R>(5);
+        let normal = local / self.radius;
+        SurfaceHit {
+            t,
+            surface: SurfacePoint { p, error, normal },
+            shading_normal: normal,
+            material: self.material,
+        }
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use glam::DVec3;
 
-    fn unit_at(center: DVec3, radius: f64) -> Sphere {
-        Sphere {
+    fn unit_at(center: DVec3, radius: f64) -> SphereGeom<f64> {
+        SphereGeom {
             center,
             radius,
             material: 0,
@@ -73,26 +96,20 @@ mod tests {
     fn hand_computed_hits() {
         // Sphere r=1 at (0,0,5); ray from the origin along +z: hits at 4 and 6.
         let s = unit_at(DVec3::new(0.0, 0.0, 5.0), 1.0);
-        assert_eq!(
-            intersect(&s, DVec3::ZERO, DVec3::Z, f64::INFINITY),
-            Some(4.0)
-        );
-        assert_eq!(intersect(&s, DVec3::ZERO, DVec3::Z, 3.9), None);
+        assert_eq!(s.intersect(DVec3::ZERO, DVec3::Z, f64::INFINITY), Some(4.0));
+        assert_eq!(s.intersect(DVec3::ZERO, DVec3::Z, 3.9), None);
         // From inside (the centre): the exit at distance 1.
-        assert_eq!(intersect(&s, s.center, DVec3::Z, f64::INFINITY), Some(1.0));
+        assert_eq!(s.intersect(s.center, DVec3::Z, f64::INFINITY), Some(1.0));
         // Off-axis by 0.6: half chord 0.8, so t = 5 − 0.8 = 4.2.
-        let t = intersect(&s, DVec3::new(0.6, 0.0, 0.0), DVec3::Z, f64::INFINITY).unwrap();
+        let t = s
+            .intersect(DVec3::new(0.6, 0.0, 0.0), DVec3::Z, f64::INFINITY)
+            .unwrap();
         assert!((t - 4.2).abs() < 1e-15, "{t}");
         // Behind the ray: no hit.
-        assert_eq!(intersect(&s, DVec3::ZERO, -DVec3::Z, f64::INFINITY), None);
+        assert_eq!(s.intersect(DVec3::ZERO, -DVec3::Z, f64::INFINITY), None);
         // Off by 1.0000001: miss.
         assert_eq!(
-            intersect(
-                &s,
-                DVec3::new(1.000_000_1, 0.0, 0.0),
-                DVec3::Z,
-                f64::INFINITY
-            ),
+            s.intersect(DVec3::new(1.000_000_1, 0.0, 0.0), DVec3::Z, f64::INFINITY),
             None
         );
     }
@@ -102,11 +119,13 @@ mod tests {
         // r = 1 at distance 1e7: rays 0.999 and 1.001 radii off-centre hit and miss; the hit
         // distance is 1e7 − √(1 − 0.999²) = 1e7 − 0.044710177…
         let s = unit_at(DVec3::new(0.0, 0.0, 1e7), 1.0);
-        let hit = intersect(&s, DVec3::new(0.999, 0.0, 0.0), DVec3::Z, f64::INFINITY).unwrap();
+        let hit = s
+            .intersect(DVec3::new(0.999, 0.0, 0.0), DVec3::Z, f64::INFINITY)
+            .unwrap();
         let exact = 1e7 - (1.0f64 - 0.999 * 0.999).sqrt();
         assert!(((hit - exact) / exact).abs() < 1e-12, "{hit} vs {exact}");
         assert_eq!(
-            intersect(&s, DVec3::new(1.001, 0.0, 0.0), DVec3::Z, f64::INFINITY),
+            s.intersect(DVec3::new(1.001, 0.0, 0.0), DVec3::Z, f64::INFINITY),
             None
         );
     }
@@ -122,13 +141,13 @@ mod tests {
                 let b = k as f64 * 0.377;
                 let dir_in = -DVec3::new(a.cos() * b.sin(), a.sin() * b.sin(), b.cos());
                 let origin = s.center - dir_in * 10.0 * scale;
-                let t = intersect(&s, origin, dir_in, f64::INFINITY).unwrap();
-                let hit = complete(&s, origin, dir_in, t);
+                let t = s.intersect(origin, dir_in, f64::INFINITY).unwrap();
+                let hit = s.complete(origin, dir_in, t);
                 let out = hit.surface.normal;
                 let o_out = hit.surface.offset_origin(out);
-                assert_eq!(intersect(&s, o_out, out, f64::INFINITY), None);
+                assert_eq!(s.intersect(o_out, out, f64::INFINITY), None);
                 let o_in = hit.surface.offset_origin(-out);
-                let t_in = intersect(&s, o_in, -out, f64::INFINITY).unwrap();
+                let t_in = s.intersect(o_in, -out, f64::INFINITY).unwrap();
                 assert!((t_in - 2.0 * scale).abs() < 1e-9 * scale, "{t_in}");
             }
         }
@@ -137,7 +156,7 @@ mod tests {
     #[test]
     fn tangent_ray_is_consistent() {
         let s = unit_at(DVec3::new(0.0, 0.0, 5.0), 1.0);
-        let t = intersect(&s, DVec3::new(1.0, 0.0, 0.0), DVec3::Z, f64::INFINITY);
+        let t = s.intersect(DVec3::new(1.0, 0.0, 0.0), DVec3::Z, f64::INFINITY);
         assert!(t.is_none_or(|t| (t - 5.0).abs() < 1e-7));
     }
 }

@@ -6,85 +6,90 @@
 //! only beyond a conservative bound on its rounding error, so a ray leaving a triangle cannot
 //! re-hit it.
 
-use glam::DVec3;
-
 use super::SurfaceHit;
 use super::ray::TraceRay;
+use crate::trace::real::{Real, Vector, gamma};
 use crate::trace::scene::MaterialId;
-use crate::trace::spawn::{SurfacePoint, gamma};
+use crate::trace::spawn::SurfacePoint;
 
 /// A triangle ready to render: its vertices, optional per-vertex normals and material.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TriangleGeom {
+pub struct TriangleGeom<R: Real> {
     /// The three vertices.
-    pub p: [DVec3; 3],
+    pub p: [R::V; 3],
     /// Per-vertex normals (`normal_triangle`), paired with the vertices.
-    pub n: Option<[DVec3; 3]>,
+    pub n: Option<[R::V; 3]>,
     /// Material.
     pub material: MaterialId,
 }
 
 /// Barycentric coordinates and distance of a triangle hit.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TriangleHit {
+pub struct TriangleHit<R: Real> {
     /// Distance along the ray.
-    pub t: f64,
+    pub t: R,
     /// Barycentric weights of p0, p1, p2.
-    pub b: [f64; 3],
+    pub b: [R; 3],
 }
 
-impl TriangleGeom {
-    /// Whether the triangle has zero area (skipped: it can be hit by no ray).
+impl<R: Real> TriangleGeom<R> {
+    /// Whether the triangle has zero area in this precision (skipped: it can be hit by no ray).
+    /// Two vertices rounding to one point, or three rounding onto a line, make it so.
     pub fn is_degenerate(&self) -> bool {
         (self.p[1] - self.p[0])
             .cross(self.p[2] - self.p[0])
             .length_squared()
-            == 0.0
+            == R::ZERO
     }
 
     /// The hit in `(0, t_max)`, if any.
     #[inline]
-    pub fn intersect(&self, ray: &TraceRay, t_max: f64) -> Option<TriangleHit> {
+    pub fn intersect(&self, ray: &TraceRay<R>, t_max: R) -> Option<TriangleHit<R>> {
+        let zero = R::ZERO;
         let [kx, ky, kz] = ray.k;
-        let s = ray.shear;
-        let mut q = [DVec3::ZERO; 3];
+        let [sx, sy, sz] = ray.shear.to_array();
+        // Per vertex (x, y, z) in the ray's sheared frame; arrays, not the vector's `Index`
+        // (a match per access).
+        let mut q = [[zero; 3]; 3];
         for (qi, pi) in q.iter_mut().zip(self.p) {
-            // Array indexing, not `DVec3`'s `Index` (a match per access).
             let v = (pi - ray.origin).to_array();
             let (x, y, z) = (v[kx], v[ky], v[kz]);
-            *qi = DVec3::new(x + s.x * z, y + s.y * z, z);
+            *qi = [x + sx * z, y + sy * z, z];
         }
-        let e0 = q[1].x * q[2].y - q[1].y * q[2].x;
-        let e1 = q[2].x * q[0].y - q[2].y * q[0].x;
-        let e2 = q[0].x * q[1].y - q[0].y * q[1].x;
-        if (e0 < 0.0 || e1 < 0.0 || e2 < 0.0) && (e0 > 0.0 || e1 > 0.0 || e2 > 0.0) {
+        let e0 = q[1][0] * q[2][1] - q[1][1] * q[2][0];
+        let e1 = q[2][0] * q[0][1] - q[2][1] * q[0][0];
+        let e2 = q[0][0] * q[1][1] - q[0][1] * q[1][0];
+        if (e0 < zero || e1 < zero || e2 < zero) && (e0 > zero || e1 > zero || e2 > zero) {
             return None;
         }
         let det = e0 + e1 + e2;
-        if det == 0.0 {
+        if det == zero {
             return None;
         }
-        let z = [q[0].z * s.z, q[1].z * s.z, q[2].z * s.z];
+        let z = [q[0][2] * sz, q[1][2] * sz, q[2][2] * sz];
         let t_scaled = e0 * z[0] + e1 * z[1] + e2 * z[2];
-        if det < 0.0 && (t_scaled >= 0.0 || t_scaled < t_max * det) {
+        if det < zero && (t_scaled >= zero || t_scaled < t_max * det) {
             return None;
         }
-        if det > 0.0 && (t_scaled <= 0.0 || t_scaled > t_max * det) {
+        if det > zero && (t_scaled <= zero || t_scaled > t_max * det) {
             return None;
         }
-        let inv_det = 1.0 / det;
+        let inv_det = R::ONE / det;
         let t = t_scaled * inv_det;
         // Reject t not provably positive (pbrt-v4's bound on the error of t).
-        let max_zt = z[0].abs().max(z[1].abs()).max(z[2].abs());
-        let max_xt = q[0].x.abs().max(q[1].x.abs()).max(q[2].x.abs());
-        let max_yt = q[0].y.abs().max(q[1].y.abs()).max(q[2].y.abs());
-        let delta_z = gamma(3) * max_zt;
-        let delta_x = gamma(5) * (max_xt + max_zt);
-        let delta_y = gamma(5) * (max_yt + max_zt);
-        let delta_e = 2.0 * (gamma(2) * max_xt * max_yt + delta_y * max_xt + delta_x * max_yt);
-        let max_e = e0.abs().max(e1.abs()).max(e2.abs());
-        let delta_t =
-            3.0 * (gamma(3) * max_e * max_zt + delta_e * max_zt + delta_z * max_e) * inv_det.abs();
+        let max3 = |a: R, b: R, c: R| a.abs().max(b.abs()).max(c.abs());
+        let max_zt = max3(z[0], z[1], z[2]);
+        let max_xt = max3(q[0][0], q[1][0], q[2][0]);
+        let max_yt = max3(q[0][1], q[1][1], q[2][1]);
+        let delta_z = gamma::<R>(3) * max_zt;
+        let delta_x = gamma::<R>(5) * (max_xt + max_zt);
+        let delta_y = gamma::<R>(5) * (max_yt + max_zt);
+        let two = R::from_f64(2.0);
+        let delta_e = two * (gamma::<R>(2) * max_xt * max_yt + delta_y * max_xt + delta_x * max_yt);
+        let max_e = max3(e0, e1, e2);
+        let delta_t = R::from_f64(3.0)
+            * (gamma::<R>(3) * max_e * max_zt + delta_e * max_zt + delta_z * max_e)
+            * inv_det.abs();
         if t <= delta_t || t >= t_max {
             return None;
         }
@@ -97,18 +102,18 @@ impl TriangleGeom {
     /// Complete a hit: point and error bound from the barycentrics (pbrt-v4: γ(7)·Σ|bᵢpᵢ|), the
     /// geometric normal by the winding (flipped toward the interpolated normals for a
     /// `normal_triangle`), and the shading normal.
-    pub fn complete(&self, hit: &TriangleHit) -> SurfaceHit {
+    pub fn complete(&self, hit: &TriangleHit<R>) -> SurfaceHit<R> {
         let [b0, b1, b2] = hit.b;
         let [p0, p1, p2] = self.p;
         let p = b0 * p0 + b1 * p1 + b2 * p2;
-        let error = gamma(7) * ((b0 * p0).abs() + (b1 * p1).abs() + (b2 * p2).abs());
+        let error = gamma::<R>(7) * ((b0 * p0).abs() + (b1 * p1).abs() + (b2 * p2).abs());
         let mut normal = (p1 - p0).cross(p2 - p0).normalize();
         let mut shading = normal;
         if let Some([n0, n1, n2]) = self.n {
             let ns = b0 * n0 + b1 * n1 + b2 * n2;
-            if ns.length_squared() > 0.0 {
+            if ns.length_squared() > R::ZERO {
                 shading = ns.normalize();
-                if normal.dot(shading) < 0.0 {
+                if normal.dot(shading) < R::ZERO {
                     normal = -normal;
                 }
             }
@@ -125,8 +130,9 @@ impl TriangleGeom {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use glam::DVec3;
 
-    fn tri(p0: [f64; 3], p1: [f64; 3], p2: [f64; 3]) -> TriangleGeom {
+    fn tri(p0: [f64; 3], p1: [f64; 3], p2: [f64; 3]) -> TriangleGeom<f64> {
         TriangleGeom {
             p: [p0.into(), p1.into(), p2.into()],
             n: None,
@@ -172,7 +178,8 @@ mod tests {
                 [a.cos() * 3.0, a.sin() * 3.0, 1.0 + 0.3 * a.sin()]
             })
             .collect();
-        let fan: Vec<TriangleGeom> = (0..8).map(|k| tri(c, ring[k], ring[(k + 1) % 8])).collect();
+        let fan: Vec<TriangleGeom<f64>> =
+            (0..8).map(|k| tri(c, ring[k], ring[(k + 1) % 8])).collect();
         let origin = DVec3::new(0.013, -0.021, -2.0);
         let mut targets = vec![DVec3::from(c)];
         for r in &ring {
