@@ -223,6 +223,22 @@ impl<R: Real> Bvh<R> {
         found
     }
 
+    /// How many primitives the ray meets in `(0, ∞)`, every one counted (the hard cases'
+    /// closed-mesh test: exactly one going out from inside).
+    #[cfg(test)]
+    pub(crate) fn count_hits(&self, ray: &TraceRay<R>) -> usize {
+        let mut n = 0;
+        let mut counts = TraversalCounts::default();
+        self.traverse(ray, &mut counts, |_, prim| {
+            n += match prim {
+                Primitive::Sphere(s) => s.intersect(ray.origin, ray.dir, R::INFINITY).is_some(),
+                Primitive::Triangle(t) => t.intersect(ray, R::INFINITY).is_some(),
+            } as usize;
+            (false, R::INFINITY)
+        });
+        n
+    }
+
     /// Visit the leaves the ray reaches, nearest box first, calling `visit(index, primitive)`
     /// for each primitive; `visit` returns (stop, the new distance limit). Both children's boxes
     /// are tested at their parent, so only boxes the ray enters go on the stack, with their entry

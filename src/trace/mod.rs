@@ -6,7 +6,10 @@
 pub mod bvh;
 pub mod demo;
 pub mod film;
+pub mod generate;
 pub mod geom;
+#[cfg(test)]
+mod hard_cases;
 pub mod integrator;
 pub mod light;
 pub mod parse;

@@ -114,20 +114,125 @@ mod tests {
         );
     }
 
+    /// The textbook quadratic: |f + t·d|² = r² with b = f·d, c = f·f − r², t = −b − √(b² − c).
+    /// At distance D, f·f ≈ D² swallows r² − l² (the digits that decide hit or miss) once
+    /// D²·ε > 1 − l². Kept here only to show what the stable form fixes.
+    fn naive<R: Real>(s: &SphereGeom<R>, o: R::V, d: R::V) -> Option<R> {
+        let f = o - s.center;
+        let b = f.dot(d);
+        let c = f.dot(f) - s.radius * s.radius;
+        let disc = b * b - c;
+        if disc < R::ZERO {
+            return None;
+        }
+        let t = -b - disc.sqrt();
+        (t > R::ZERO).then_some(t)
+    }
+
+    /// How a far-sphere case went over many rays: wrong hit/miss answers and the largest
+    /// relative error of the hit distance (∞ when a hit was reported as a miss).
+    #[derive(Debug)]
+    struct FarCase {
+        wrong: usize,
+        max_rel_error: f64,
+    }
+
+    /// A unit sphere at `distance` along many directions; rays pass `offset` radii from its
+    /// centre (< 1: must hit, > 1: must miss). The reference distance is computed in `f64` from
+    /// the exact values of the rounded inputs: along the ray's line, the centre's projection
+    /// minus the half chord, with the perpendicular offset from the two vectors' cross product.
+    /// `tilted` = false puts the ray on the z axis, where the reference is exact in `f64` too.
+    fn far_case<R: Real>(
+        distance: f64,
+        offset: f64,
+        tilted: bool,
+        test: impl Fn(&SphereGeom<R>, R::V, R::V) -> Option<R>,
+    ) -> FarCase {
+        let mut case = FarCase {
+            wrong: 0,
+            max_rel_error: 0.0,
+        };
+        for k in 0..500 {
+            let a = k as f64 * 2.399_963;
+            let (u, perp) = if tilted {
+                let u = DVec3::new(a.cos() * 0.6, a.sin() * 0.6, 1.0).normalize();
+                (u, u.any_orthonormal_vector())
+            } else {
+                (DVec3::Z, DVec3::new(a.cos(), a.sin(), 0.0))
+            };
+            let dir = R::V::from_dvec3(u);
+            let center = R::V::from_dvec3(u * distance);
+            let origin = R::V::from_dvec3(perp * offset);
+            let s = SphereGeom::<R> {
+                center,
+                radius: R::ONE,
+                material: 0,
+            };
+            let got = test(&s, origin, dir);
+            let (o, d, c) = (origin.to_dvec3(), dir.to_dvec3(), center.to_dvec3());
+            let d_len = d.length();
+            let f = c - o;
+            let l = f.cross(d).length() / d_len;
+            let along = f.dot(d) / d_len;
+            let hits = l < 1.0;
+            let exact = (along - (1.0 - l * l).sqrt()) / d_len;
+            match (got, hits) {
+                (Some(t), true) => {
+                    let err = ((t.to_f64() - exact) / exact).abs();
+                    case.max_rel_error = case.max_rel_error.max(err);
+                }
+                (None, false) => {}
+                _ => {
+                    case.wrong += 1;
+                    case.max_rel_error = f64::INFINITY;
+                }
+            }
+        }
+        case
+    }
+
+    fn stable<R: Real>(s: &SphereGeom<R>, o: R::V, d: R::V) -> Option<R> {
+        s.intersect(o, d, R::INFINITY)
+    }
+
     #[test]
     fn small_sphere_far_away_keeps_its_digits() {
-        // r = 1 at distance 1e7: rays 0.999 and 1.001 radii off-centre hit and miss; the hit
-        // distance is 1e7 − √(1 − 0.999²) = 1e7 − 0.044710177…
-        let s = unit_at(DVec3::new(0.0, 0.0, 1e7), 1.0);
-        let hit = s
-            .intersect(DVec3::new(0.999, 0.0, 0.0), DVec3::Z, f64::INFINITY)
-            .unwrap();
-        let exact = 1e7 - (1.0f64 - 0.999 * 0.999).sqrt();
-        assert!(((hit - exact) / exact).abs() < 1e-12, "{hit} vs {exact}");
-        assert_eq!(
-            s.intersect(DVec3::new(1.001, 0.0, 0.0), DVec3::Z, f64::INFINITY),
-            None
-        );
+        // (precision, distance, inner/outer offsets, relative error bound), as the issue asks:
+        // 0.999/1.001 at 1e3 (f32) and 1e7 (f64), 0.99/1.01 at 1e5 (f32).
+        for tilted in [false, true] {
+            for (inner, outer, distance) in [(0.999, 1.001, 1e3), (0.99, 1.01, 1e5)] {
+                let hit = far_case::<f32>(distance, inner, tilted, stable);
+                let miss = far_case::<f32>(distance, outer, tilted, stable);
+                eprintln!("f32 {distance:e} tilted={tilted}: {hit:?} {miss:?}");
+                assert_eq!((hit.wrong, miss.wrong), (0, 0));
+                assert!(hit.max_rel_error < 1e-5, "{hit:?}");
+            }
+        }
+        // f64 at 1e7 on the axis: the reference is exact.
+        let hit = far_case::<f64>(1e7, 0.999, false, stable);
+        let miss = far_case::<f64>(1e7, 1.001, false, stable);
+        eprintln!("f64 1e7: {hit:?} {miss:?}");
+        assert_eq!((hit.wrong, miss.wrong), (0, 0));
+        assert!(hit.max_rel_error < 1e-12, "{hit:?}");
+    }
+
+    #[test]
+    fn naive_quadratic_fails_the_same_cases() {
+        // Same rays; the textbook form gets hit/miss wrong (or the distance off by far more
+        // than the bound) in every one of these cases.
+        let naive_f32 = |distance, inner, outer| {
+            let hit = far_case::<f32>(distance, inner, true, naive);
+            let miss = far_case::<f32>(distance, outer, true, naive);
+            eprintln!("naive f32 {distance:e}: {hit:?} {miss:?}");
+            hit.wrong + miss.wrong
+        };
+        assert!(naive_f32(1e3, 0.999, 1.001) > 100);
+        assert!(naive_f32(1e5, 0.99, 1.01) > 100);
+        let hit = far_case::<f64>(1e7, 0.999, false, naive);
+        let miss = far_case::<f64>(1e7, 1.001, false, naive);
+        eprintln!("naive f64 1e7: {hit:?} {miss:?}");
+        assert!(hit.wrong + miss.wrong > 100);
+        assert!(hit.max_rel_error > 1e-12, "{hit:?}");
     }
 
     #[test]
