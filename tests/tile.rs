@@ -173,6 +173,12 @@ fn merge_refuses_missing_overlapping_foreign_and_unplaced_parts() {
         err.contains("aa.png: samples=2 but p0.png: samples=1"),
         "{err}"
     );
+    ok(&dir, "trace s.scn -q --tile 1/3 --precision f64 -o f64.png");
+    let err = fails(&dir, "merge p0.png f64.png p2.png -o m.png");
+    assert!(
+        err.contains("f64.png: precision=f64 but p0.png: precision=f32"),
+        "{err}"
+    );
     std::fs::write(dir.path("t.scn"), SCENE.replace("96 72", "96 73")).unwrap();
     ok(&dir, "trace t.scn -q --tile 1/3 -o tall.png");
     let err = fails(&dir, "merge p0.png tall.png -o m.png");

@@ -10,6 +10,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use toolkit::io::{self, Location, OutputFormat};
 use toolkit::trace::parse::{self, Options};
 use toolkit::trace::part::{self, Placement};
+use toolkit::trace::real::Precision;
 use toolkit::trace::region::Region;
 use toolkit::trace::render::{self, RenderOptions, Rendered};
 use toolkit::trace::sampling::{MAX_SAMPLES, Sampling};
@@ -62,6 +63,28 @@ pub struct Args {
     /// Render only the rectangle x0,y0,x1,y1 (pixels, x1 and y1 exclusive) as a part file.
     #[arg(long, value_name = "X0,Y0,X1,Y1")]
     crop: Option<String>,
+    /// Floating-point type of the geometry: f32 (fast, the default) or f64 (for scenes whose
+    /// detail is far smaller than their extent; `toolkit tradeoff precision` measures both).
+    #[arg(long, value_enum, default_value_t = PrecisionArg::F32)]
+    precision: PrecisionArg,
+}
+
+/// `--precision` values.
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+pub enum PrecisionArg {
+    /// Single precision.
+    F32,
+    /// Double precision.
+    F64,
+}
+
+impl From<PrecisionArg> for Precision {
+    fn from(p: PrecisionArg) -> Precision {
+        match p {
+            PrecisionArg::F32 => Precision::F32,
+            PrecisionArg::F64 => Precision::F64,
+        }
+    }
 }
 
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
@@ -112,6 +135,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             progress: bar.as_ref().map(|_| &report as &(dyn Fn(u64, u64) + Sync)),
             sampling,
             region: part.as_ref().map(|p| p.0),
+            precision: args.precision.into(),
         },
     )?;
     if let Some(bar) = bar {
@@ -120,7 +144,13 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let start = Instant::now();
     if let Some((region, _)) = part {
         let full = (scene.film.width, scene.film.height);
-        let placement = Placement::new(full, region, sampling, scene_fingerprint(&args)?);
+        let placement = Placement::new(
+            full,
+            region,
+            sampling,
+            args.precision.into(),
+            scene_fingerprint(&args)?,
+        );
         part::write_part(&out, &rendered.film.to_rgb8(), &placement)?;
     } else {
         let img = rendered.film.to_image(format.holds_float());

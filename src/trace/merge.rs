@@ -1,6 +1,7 @@
 //! Assembling part files ([`super::part`]) into the whole image.
 //!
-//! Parts must agree on everything but their crop (full size, samples, seed, scene, version), must
+//! Parts must agree on everything but their crop (full size, samples, seed, precision, scene,
+//! version), must
 //! not overlap, and must cover the image; each rule's error names the files involved. With
 //! `allow_missing`, uncovered pixels are left transparent (alpha 0) instead, so a partial merge is
 //! visibly partial. Pixels are copied, never recomputed: a complete merge equals the
@@ -190,6 +191,7 @@ pub fn merge(parts: &[Part], allow_missing: bool) -> Result<Merged, MergeError> 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::trace::real::Precision;
     use crate::trace::sampling::Sampling;
 
     /// A part of an 8×6 image holding `crop`, each pixel (x, y) = [x, y, 7] in full coordinates.
@@ -200,7 +202,13 @@ mod tests {
         });
         Part {
             path: PathBuf::from(name),
-            placement: Placement::new((8, 6), crop, Sampling::default(), "s".into()),
+            placement: Placement::new(
+                (8, 6),
+                crop,
+                Sampling::default(),
+                Precision::F32,
+                "s".into(),
+            ),
             pixels,
         }
     }

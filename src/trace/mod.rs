@@ -7,13 +7,17 @@ pub mod accuracy;
 pub mod bvh;
 pub mod demo;
 pub mod film;
+pub mod generate;
 pub mod geom;
+#[cfg(test)]
+mod hard_cases;
 pub mod integrator;
 pub mod light;
 pub mod merge;
 pub mod parse;
 pub mod part;
 pub mod plan;
+pub mod real;
 pub mod region;
 pub mod render;
 pub mod sampling;

@@ -4,11 +4,11 @@
 //! `key=value` words:
 //!
 //! ```text
-//! full=640x480 crop=0,120,640,240 samples=16 seed=0 scene=9f3c2a1b44e0d7c2 toolkit=0.1.0
+//! full=640x480 crop=0,120,640,240 samples=16 seed=0 precision=f32 scene=9f3c2a1b44e0d7c2 toolkit=0.1.0
 //! ```
 //!
 //! `full` and `crop` place it; the rest identifies the render, so that [`super::merge`] refuses to
-//! put together parts of different scenes, sample counts, seeds or program versions, whose pixels
+//! put together parts of different scenes, sample counts, seeds, precisions or program versions, whose pixels
 //! would not join into the single-process image. The PNG is written by the `png` crate (which
 //! keeps text chunks, unlike `image`'s encoder) and replaced atomically through
 //! [`crate::io::write_atomically`].
@@ -19,6 +19,7 @@ use std::path::{Path, PathBuf};
 
 use image::RgbImage;
 
+use super::real::Precision;
 use super::region::Region;
 use super::sampling::Sampling;
 use crate::io::{self, ImageIoError};
@@ -37,6 +38,8 @@ pub struct Placement {
     pub samples: u32,
     /// Jitter seed.
     pub seed: u64,
+    /// Floating-point type of the geometry (`f32`, `f64`).
+    pub precision: String,
     /// Fingerprint of the scene ([`fingerprint`] of the scene file, or `demo`).
     pub scene: String,
     /// Version of the program that rendered it.
@@ -44,14 +47,21 @@ pub struct Placement {
 }
 
 impl Placement {
-    /// The placement of `crop` of a `full`-sized render with `sampling`, of the scene whose
-    /// fingerprint is `scene`, by this program.
-    pub fn new(full: (u32, u32), crop: Region, sampling: Sampling, scene: String) -> Placement {
+    /// The placement of `crop` of a `full`-sized render with `sampling` in `precision`, of the
+    /// scene whose fingerprint is `scene`, by this program.
+    pub fn new(
+        full: (u32, u32),
+        crop: Region,
+        sampling: Sampling,
+        precision: Precision,
+        scene: String,
+    ) -> Placement {
         Placement {
             full,
             crop,
             samples: sampling.samples(),
             seed: sampling.seed(),
+            precision: precision.to_string(),
             scene,
             toolkit: env!("CARGO_PKG_VERSION").to_string(),
         }
@@ -60,8 +70,14 @@ impl Placement {
     /// Everything but the crop: parts that merge agree on this.
     pub fn render_settings(&self) -> String {
         format!(
-            "full={}x{} samples={} seed={} scene={} toolkit={}",
-            self.full.0, self.full.1, self.samples, self.seed, self.scene, self.toolkit
+            "full={}x{} samples={} seed={} precision={} scene={} toolkit={}",
+            self.full.0,
+            self.full.1,
+            self.samples,
+            self.seed,
+            self.precision,
+            self.scene,
+            self.toolkit
         )
     }
 
@@ -88,6 +104,7 @@ impl Placement {
             seed: get("seed")?
                 .parse()
                 .map_err(|_| bad("seed", "a whole number"))?,
+            precision: get("precision")?.to_string(),
             scene: get("scene")?.to_string(),
             toolkit: get("toolkit")?.to_string(),
         })
@@ -99,8 +116,8 @@ impl fmt::Display for Placement {
         let (w, h) = self.full;
         write!(
             f,
-            "full={w}x{h} crop={} samples={} seed={} scene={} toolkit={}",
-            self.crop, self.samples, self.seed, self.scene, self.toolkit
+            "full={w}x{h} crop={} samples={} seed={} precision={} scene={} toolkit={}",
+            self.crop, self.samples, self.seed, self.precision, self.scene, self.toolkit
         )
     }
 }
@@ -249,6 +266,7 @@ mod tests {
             (8, 4),
             crop,
             Sampling::new(4, 7).unwrap(),
+            Precision::F64,
             fingerprint(b"a"),
         )
     }
@@ -258,7 +276,9 @@ mod tests {
         let p = placement();
         let text = p.to_string();
         assert!(
-            text.starts_with("full=8x4 crop=2,1,5,3 samples=4 seed=7 scene=af63dc4c8601ec8c "),
+            text.starts_with(
+                "full=8x4 crop=2,1,5,3 samples=4 seed=7 precision=f64 scene=af63dc4c8601ec8c "
+            ),
             "{text}"
         );
         assert_eq!(Placement::parse(&text).unwrap(), p);
@@ -268,7 +288,10 @@ mod tests {
                 .contains("crop=")
         );
         assert!(
-            Placement::parse("full=8x4 crop=0,0,9,1 samples=1 seed=0 scene=x toolkit=1").is_err()
+            Placement::parse(
+                "full=8x4 crop=0,0,9,1 samples=1 seed=0 precision=f32 scene=x toolkit=1"
+            )
+            .is_err()
         );
     }
 

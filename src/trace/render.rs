@@ -16,6 +16,7 @@ use super::bvh::Bvh;
 use super::film::Film;
 use super::integrator::Integrator;
 use super::plan::Plan;
+use super::real::{Precision, Real};
 use super::region::Region;
 use super::sampling::Sampling;
 use super::scene::{Rgb, Scene, SceneError};
@@ -65,6 +66,8 @@ pub struct RenderOptions<'a> {
     pub sampling: Sampling,
     /// The part of the image to render; `None` is all of it. It must fit the scene's film.
     pub region: Option<Region>,
+    /// The floating-point type of the geometry (BVH, intersections, spawned rays).
+    pub precision: Precision,
 }
 
 impl std::fmt::Debug for RenderOptions<'_> {
@@ -74,6 +77,7 @@ impl std::fmt::Debug for RenderOptions<'_> {
             .field("progress", &self.progress.is_some())
             .field("sampling", &self.sampling)
             .field("region", &self.region)
+            .field("precision", &self.precision)
             .finish()
     }
 }
@@ -106,14 +110,21 @@ pub struct Rendered {
     pub bvh_size: (usize, usize, usize),
 }
 
-/// Render `scene`.
+/// Render `scene` in the precision `opts` asks for.
 pub fn render(scene: &Scene, opts: &RenderOptions<'_>) -> Result<Rendered, RenderError> {
+    match opts.precision {
+        Precision::F32 => render_in::<f32>(scene, opts),
+        Precision::F64 => render_in::<f64>(scene, opts),
+    }
+}
+
+fn render_in<R: Real>(scene: &Scene, opts: &RenderOptions<'_>) -> Result<Rendered, RenderError> {
     scene.validate()?;
     let start = Instant::now();
     let plan = Plan::new(scene).with_sampling(opts.sampling);
     let plan_time = start.elapsed();
     let start = Instant::now();
-    let bvh = Bvh::build(scene);
+    let bvh = Bvh::<R>::build(scene);
     let bvh_time = start.elapsed();
     let (w, h) = (scene.film.width, scene.film.height);
     let region = match opts.region {
@@ -166,8 +177,8 @@ pub fn render(scene: &Scene, opts: &RenderOptions<'_>) -> Result<Rendered, Rende
 }
 
 /// Trace every tile of `region` in parallel and assemble its pixels in row-major order.
-fn trace_tiles(
-    integrator: &Integrator<'_>,
+fn trace_tiles<R: Real>(
+    integrator: &Integrator<'_, R>,
     camera: &Camera,
     region: Region,
     sampling: Sampling,
@@ -222,8 +233,8 @@ fn trace_tiles(
 
 /// The colour of full-image pixel (x, y): the mean of its samples, summed in sample order (a box
 /// filter in linear light). One sample is the centre ray exactly.
-fn pixel(
-    integrator: &Integrator<'_>,
+fn pixel<R: Real>(
+    integrator: &Integrator<'_, R>,
     camera: &Camera,
     sampling: Sampling,
     x: u32,
