@@ -326,3 +326,85 @@ fn a_region_renders_the_same_pixels_as_the_whole_image() {
     );
     assert!(matches!(err, Err(RenderError::Region { .. })));
 }
+
+/// Cuts `r` into `pieces` rectangles by random guillotine cuts.
+fn guillotine(r: Region, pieces: usize, rng: &mut impl rand::Rng, out: &mut Vec<Region>) {
+    let vertical = r.width() > 1 && (r.height() == 1 || rng.random::<bool>());
+    if pieces <= 1 || (r.width() == 1 && r.height() == 1) {
+        out.push(r);
+        return;
+    }
+    let left = pieces / 2;
+    let (a, b) = if vertical {
+        let x = rng.random_range(r.x0() + 1..r.x1());
+        (
+            Region::new(r.x0(), r.y0(), x, r.y1(), W, H),
+            Region::new(x, r.y0(), r.x1(), r.y1(), W, H),
+        )
+    } else {
+        let y = rng.random_range(r.y0() + 1..r.y1());
+        (
+            Region::new(r.x0(), r.y0(), r.x1(), y, W, H),
+            Region::new(r.x0(), y, r.x1(), r.y1(), W, H),
+        )
+    };
+    guillotine(a.unwrap(), left, rng, out);
+    guillotine(b.unwrap(), pieces - left, rng, out);
+}
+
+#[test]
+fn any_split_and_thread_count_reassembles_the_whole_render_exactly() {
+    use rand::{Rng, SeedableRng};
+    let mut s = scene();
+    let m = s.add_material(Material {
+        ambient: Rgb::splat(0.3),
+        diffuse: Rgb::new(0.7, 0.4, 0.2),
+        specular: Rgb::splat(0.5),
+        phong_exponent: 30.0,
+        ..Material::default()
+    });
+    for (x, r) in [(-1.0, 0.8), (0.9, 1.1)] {
+        s.spheres.push(Sphere {
+            center: DVec3::new(x, 0.0, 5.0),
+            radius: r,
+            material: m,
+        });
+    }
+    s.ambient = Rgb::ONE;
+    s.lights.push(Light::Point {
+        color: Rgb::splat(20.0),
+        position: DVec3::new(2.0, 3.0, 0.0),
+    });
+    let sampling = Sampling::new(3, 5).unwrap();
+    let opts = |region, threads| RenderOptions {
+        sampling,
+        region,
+        threads: Some(threads),
+        ..RenderOptions::default()
+    };
+    let whole = render(&s, &opts(None, 2)).unwrap();
+    let mut rng = rand::rngs::StdRng::seed_from_u64(17);
+    for trial in 0..6 {
+        let mut parts = Vec::new();
+        let pieces = rng.random_range(2..9);
+        guillotine(Region::full(W, H), pieces, &mut rng, &mut parts);
+        let mut covered = 0;
+        let mut primary = 0;
+        for part in parts {
+            let r = render(&s, &opts(Some(part), rng.random_range(1..4))).unwrap();
+            primary += r.counts.primary;
+            covered += part.area();
+            for y in 0..part.height() {
+                for x in 0..part.width() {
+                    assert_eq!(
+                        r.film.pixel(x, y),
+                        whole.film.pixel(part.x0() + x, part.y0() + y),
+                        "trial {trial}, part {part}, pixel ({x}, {y})"
+                    );
+                }
+            }
+        }
+        assert_eq!(covered, u64::from(W * H));
+        assert_eq!(primary, whole.counts.primary);
+    }
+}
