@@ -11,9 +11,10 @@ use toolkit::trace::part;
 /// Arguments of `toolkit merge`.
 #[derive(Debug, clap::Args)]
 #[command(
-    after_help = "Parts may be given in any order. They must agree on the full size, samples, seed, \
-scene and version,\nmust not overlap, and must cover the image (unless --allow-missing). The \
-result equals a single\n`toolkit trace` render of the whole image byte for byte."
+    after_help = "Parts may be given in any order. They must agree on the full size, samples, seed,\n\
+precision, scene and version, must not overlap, and must cover the image (unless\n\
+--allow-missing). The result equals a single `toolkit trace` render of the whole image byte for\n\
+byte."
 )]
 pub struct Args {
     /// Part files written by `toolkit trace --tile K/N` or `--crop`.
