@@ -3,6 +3,8 @@
 use glam::DVec3;
 
 use super::*;
+use crate::trace::region::Region;
+use crate::trace::sampling::Sampling;
 use crate::trace::scene::{CameraSpec, FilmSize, Light, Material, Rgb, Sphere};
 
 const W: u32 = 40;
@@ -22,8 +24,15 @@ fn scene() -> Scene {
     }
 }
 
+/// Renders in `f64`: the hand-computed pixels below sit exactly on level boundaries
+/// (0.6·255 = 153), where `f32`'s hit points round either way; `f32` is held to `f64` within one
+/// level by `trace::hard_cases`.
 fn run(scene: &Scene) -> Rendered {
-    render(scene, &RenderOptions::default()).unwrap()
+    let opts = RenderOptions {
+        precision: Precision::F64,
+        ..RenderOptions::default()
+    };
+    render(scene, &opts).unwrap()
 }
 
 /// The camera's ray direction through pixel (i, j), from the format's formula (§4), for the
@@ -262,4 +271,140 @@ fn counts_and_image_do_not_depend_on_threads() {
     assert_eq!(one.film, two.film);
     assert_eq!(one.counts, two.counts);
     assert!(one.counts.reflection > 0 && one.counts.refraction > 0);
+}
+
+#[test]
+fn a_region_renders_the_same_pixels_as_the_whole_image() {
+    let mut s = scene();
+    s.spheres.push(Sphere {
+        center: DVec3::new(0.3, -0.2, 4.0),
+        radius: 1.2,
+        material: 0,
+    });
+    s.materials[0].ambient = Rgb::ONE;
+    s.ambient = Rgb::splat(0.7);
+    let sampling = Sampling::new(6, 11).unwrap();
+    let whole = render(
+        &s,
+        &RenderOptions {
+            sampling,
+            ..RenderOptions::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(whole.counts.primary, u64::from(W * H) * 6);
+    let region = Region::new(7, 3, 33, 29, W, H).unwrap();
+    let part = render(
+        &s,
+        &RenderOptions {
+            sampling,
+            region: Some(region),
+            threads: Some(1),
+            ..RenderOptions::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(part.counts.primary, 26 * 26 * 6);
+    for y in 0..26 {
+        for x in 0..26 {
+            assert_eq!(part.film.pixel(x, y), whole.film.pixel(x + 7, y + 3));
+        }
+    }
+    // Edge pixels are fractions of the sphere: between background (0) and ambient 0.7.
+    let partial = (0..W * H)
+        .map(|i| whole.film.pixel(i % W, i / W)[0])
+        .filter(|&v| v > 0.01 && v < 0.69)
+        .count();
+    assert!(partial > 20, "{partial} antialiased edge pixels");
+    let outside = Region::new(0, 0, W + 1, H, W + 1, H).unwrap();
+    let err = render(
+        &s,
+        &RenderOptions {
+            region: Some(outside),
+            ..RenderOptions::default()
+        },
+    );
+    assert!(matches!(err, Err(RenderError::Region { .. })));
+}
+
+/// Cuts `r` into `pieces` rectangles by random guillotine cuts.
+fn guillotine(r: Region, pieces: usize, rng: &mut impl rand::Rng, out: &mut Vec<Region>) {
+    let vertical = r.width() > 1 && (r.height() == 1 || rng.random::<bool>());
+    if pieces <= 1 || (r.width() == 1 && r.height() == 1) {
+        out.push(r);
+        return;
+    }
+    let left = pieces / 2;
+    let (a, b) = if vertical {
+        let x = rng.random_range(r.x0() + 1..r.x1());
+        (
+            Region::new(r.x0(), r.y0(), x, r.y1(), W, H),
+            Region::new(x, r.y0(), r.x1(), r.y1(), W, H),
+        )
+    } else {
+        let y = rng.random_range(r.y0() + 1..r.y1());
+        (
+            Region::new(r.x0(), r.y0(), r.x1(), y, W, H),
+            Region::new(r.x0(), y, r.x1(), r.y1(), W, H),
+        )
+    };
+    guillotine(a.unwrap(), left, rng, out);
+    guillotine(b.unwrap(), pieces - left, rng, out);
+}
+
+#[test]
+fn any_split_and_thread_count_reassembles_the_whole_render_exactly() {
+    use rand::{Rng, SeedableRng};
+    let mut s = scene();
+    let m = s.add_material(Material {
+        ambient: Rgb::splat(0.3),
+        diffuse: Rgb::new(0.7, 0.4, 0.2),
+        specular: Rgb::splat(0.5),
+        phong_exponent: 30.0,
+        ..Material::default()
+    });
+    for (x, r) in [(-1.0, 0.8), (0.9, 1.1)] {
+        s.spheres.push(Sphere {
+            center: DVec3::new(x, 0.0, 5.0),
+            radius: r,
+            material: m,
+        });
+    }
+    s.ambient = Rgb::ONE;
+    s.lights.push(Light::Point {
+        color: Rgb::splat(20.0),
+        position: DVec3::new(2.0, 3.0, 0.0),
+    });
+    let sampling = Sampling::new(3, 5).unwrap();
+    let opts = |region, threads| RenderOptions {
+        sampling,
+        region,
+        threads: Some(threads),
+        ..RenderOptions::default()
+    };
+    let whole = render(&s, &opts(None, 2)).unwrap();
+    let mut rng = rand::rngs::StdRng::seed_from_u64(17);
+    for trial in 0..6 {
+        let mut parts = Vec::new();
+        let pieces = rng.random_range(2..9);
+        guillotine(Region::full(W, H), pieces, &mut rng, &mut parts);
+        let mut covered = 0;
+        let mut primary = 0;
+        for part in parts {
+            let r = render(&s, &opts(Some(part), rng.random_range(1..4))).unwrap();
+            primary += r.counts.primary;
+            covered += part.area();
+            for y in 0..part.height() {
+                for x in 0..part.width() {
+                    assert_eq!(
+                        r.film.pixel(x, y),
+                        whole.film.pixel(part.x0() + x, part.y0() + y),
+                        "trial {trial}, part {part}, pixel ({x}, {y})"
+                    );
+                }
+            }
+        }
+        assert_eq!(covered, u64::from(W * H));
+        assert_eq!(primary, whole.counts.primary);
+    }
 }
