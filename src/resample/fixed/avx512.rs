@@ -14,6 +14,7 @@
 
 #[cfg(target_arch = "x86_64")]
 use std::arch::x86_64::*;
+use std::ops::Range;
 
 use super::kernel::{Horizontal, PAD};
 use super::table::{DecodeTable, SHIFT};
@@ -41,18 +42,19 @@ pub(super) fn decode(table: &DecodeTable, src: &[u8], out: &mut [i16]) {
     }
 }
 
-/// [`super::kernel::vertical`] on taps packed in pairs; only called when [`available`].
-pub(super) fn vertical(pairs: &[(i32, &[i16], &[i16])], out: &mut [i16]) {
+/// [`super::kernel::Vertical::apply`] on taps packed in pairs; only called when [`available`].
+pub(super) fn vertical(pairs: &[(i32, &[i16], &[i16])], out: &mut [i16], cols: Range<usize>) {
     assert!(available());
+    assert!(cols.end <= out.len());
     assert!(
         pairs
             .iter()
-            .all(|(_, a, b)| a.len() >= out.len() && b.len() >= out.len())
+            .all(|(_, a, b)| a.len() >= cols.end && b.len() >= cols.end)
     );
     #[cfg(target_arch = "x86_64")]
-    // SAFETY: the features were checked; every row covers `out` (asserted).
+    // SAFETY: the features were checked; every row and `out` cover `cols` (asserted).
     unsafe {
-        vertical_avx512(pairs, out)
+        vertical_avx512(pairs, &mut out[cols.start..cols.end], cols.start)
     }
 }
 
@@ -109,7 +111,7 @@ unsafe fn decode_avx512(table: &DecodeTable, src: &[u8], out: &mut [i16]) {
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx512bw,avx512vnni")]
-unsafe fn vertical_avx512(pairs: &[(i32, &[i16], &[i16])], out: &mut [i16]) {
+unsafe fn vertical_avx512(pairs: &[(i32, &[i16], &[i16])], out: &mut [i16], start: usize) {
     let n = out.len();
     let round = _mm512_set1_epi32(1 << (SHIFT - 1));
     let pack = |lo: __m512i, hi: __m512i| {
@@ -119,7 +121,8 @@ unsafe fn vertical_avx512(pairs: &[(i32, &[i16], &[i16])], out: &mut [i16]) {
         )
     };
     // SAFETY (all loads and stores below): full loads and stores stay below `x + 64 <= n` or
-    // `x + 32 <= n`; the last chunk is masked to `n`, and every row is at least `n` long.
+    // `x + 32 <= n`; the last chunk is masked to `n`; rows are read from `start`, and every row
+    // is at least `start + n` long.
     unsafe {
         let mut x = 0;
         // 64 samples at a time: four independent accumulator chains.
@@ -127,7 +130,7 @@ unsafe fn vertical_avx512(pairs: &[(i32, &[i16], &[i16])], out: &mut [i16]) {
             let (mut a0, mut a1, mut a2, mut a3) = (round, round, round, round);
             for &(w, r0, r1) in pairs {
                 let w = _mm512_set1_epi32(w);
-                let (p0, p1) = (r0.as_ptr().add(x), r1.as_ptr().add(x));
+                let (p0, p1) = (r0.as_ptr().add(start + x), r1.as_ptr().add(start + x));
                 let (u0, v0) = (_mm512_loadu_si512(p0.cast()), _mm512_loadu_si512(p1.cast()));
                 let (u1, v1) = (
                     _mm512_loadu_si512(p0.add(32).cast()),
@@ -149,8 +152,8 @@ unsafe fn vertical_avx512(pairs: &[(i32, &[i16], &[i16])], out: &mut [i16]) {
             let (mut lo, mut hi) = (round, round);
             for &(w, r0, r1) in pairs {
                 let w = _mm512_set1_epi32(w);
-                let u = _mm512_maskz_loadu_epi16(mask, r0.as_ptr().add(x));
-                let v = _mm512_maskz_loadu_epi16(mask, r1.as_ptr().add(x));
+                let u = _mm512_maskz_loadu_epi16(mask, r0.as_ptr().add(start + x));
+                let v = _mm512_maskz_loadu_epi16(mask, r1.as_ptr().add(start + x));
                 lo = _mm512_dpwssd_epi32(lo, _mm512_unpacklo_epi16(u, v), w);
                 hi = _mm512_dpwssd_epi32(hi, _mm512_unpackhi_epi16(u, v), w);
             }

@@ -6,12 +6,13 @@
 //! vector code is checked against, and what runs on other CPUs.
 //!
 //! * [`decode`]: stored levels → working samples through the 256-entry table.
-//! * [`vertical`]: `out[x] = Σ w_k · row_k[x]`, rounded: whole contiguous rows.
+//! * [`Vertical`]: `out[x] = Σ w_k · row_k[x]`, rounded: contiguous runs of rows.
 //! * [`Horizontal`]: `out[o][c] = Σ w_k · src[first_o + k][c]`, rounded, for 1- and 3-channel
 //!   rows.
 //!
 //! Rounding is half up, `(Σ + 2^13) >> 14`, saturated to `i16` (what the vector pack does).
 
+use std::ops::Range;
 use std::sync::OnceLock;
 
 use super::avx512;
@@ -48,38 +49,56 @@ fn decode_reference(table: &DecodeTable, src: &[u8], out: &mut [i16]) {
     }
 }
 
-/// One output row of the vertical pass from `(weight, row)` taps: rows at least `out.len()`
-/// long. Zero weights are skipped.
-pub(crate) fn vertical(taps: &[(i16, &[i16])], out: &mut [i16]) {
-    let taps: Vec<(i16, &[i16])> = taps.iter().copied().filter(|&(w, _)| w != 0).collect();
-    assert!(
-        taps.iter().all(|(_, row)| row.len() >= out.len()),
-        "every row covers the output"
-    );
-    if vectorised() && !taps.is_empty() {
-        // Taps in pairs, the weights of a pair packed into one i32 (low half: first row); an
-        // odd tap pairs with itself at weight 0.
-        let pairs: Vec<(i32, &[i16], &[i16])> = taps
-            .chunks(2)
-            .map(|p| {
-                let (w0, r0) = p[0];
-                let (w1, r1) = p.get(1).copied().unwrap_or((0, r0));
-                ((i32::from(w1) << 16) | i32::from(w0 as u16), r0, r1)
-            })
-            .collect();
-        avx512::vertical(&pairs, out);
-    } else {
-        vertical_reference(&taps, out);
-    }
+/// One output row of the vertical pass: `(weight, row)` taps without their zero weights, also
+/// packed in pairs for the vector form (the weights of a pair in one i32, low half first; an
+/// odd tap pairs with itself at weight 0). Built once per output row and applied to column
+/// ranges, so a group of rows can be computed block by block while the block is in L1.
+#[derive(Debug)]
+pub(crate) struct Vertical<'r> {
+    taps: Vec<(i16, &'r [i16])>,
+    pairs: Vec<(i32, &'r [i16], &'r [i16])>,
 }
 
-fn vertical_reference(taps: &[(i16, &[i16])], out: &mut [i16]) {
-    for (x, o) in out.iter_mut().enumerate() {
-        let sum: i32 = taps
-            .iter()
-            .map(|&(w, row)| i32::from(w) * i32::from(row[x]))
-            .sum();
-        *o = round(sum);
+impl<'r> Vertical<'r> {
+    /// The row `Σ w · row` over `taps`.
+    pub(crate) fn new(taps: impl Iterator<Item = (i16, &'r [i16])>) -> Vertical<'r> {
+        let taps: Vec<(i16, &[i16])> = taps.filter(|&(w, _)| w != 0).collect();
+        let pairs = if vectorised() {
+            taps.chunks(2)
+                .map(|p| {
+                    let (w0, r0) = p[0];
+                    let (w1, r1) = p.get(1).copied().unwrap_or((0, r0));
+                    ((i32::from(w1) << 16) | i32::from(w0 as u16), r0, r1)
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
+        Vertical { taps, pairs }
+    }
+
+    /// Samples `cols` of the row into `out[cols]`; every tap's row covers `cols`.
+    pub(crate) fn apply(&self, out: &mut [i16], cols: Range<usize>) {
+        assert!(
+            cols.end <= out.len() && self.taps.iter().all(|(_, row)| row.len() >= cols.end),
+            "every row covers the columns"
+        );
+        if self.pairs.is_empty() {
+            self.apply_reference(out, cols);
+        } else {
+            avx512::vertical(&self.pairs, out, cols);
+        }
+    }
+
+    fn apply_reference(&self, out: &mut [i16], cols: Range<usize>) {
+        for x in cols {
+            let sum: i32 = self
+                .taps
+                .iter()
+                .map(|&(w, row)| i32::from(w) * i32::from(row[x]))
+                .sum();
+            out[x] = round(sum);
+        }
     }
 }
 
@@ -227,16 +246,23 @@ mod tests {
                     .map(|k| samples(width, 7 + k as u64 * 131))
                     .collect();
                 let weights = samples(taps, 99);
-                let t: Vec<(i16, &[i16])> = weights
-                    .iter()
-                    .map(|&w| w / 16)
-                    .zip(rows.iter().map(|r| r.as_slice()))
-                    .collect();
-                let mut fast = vec![0; width];
-                let mut reference = vec![0; width];
-                vertical(&t, &mut fast);
-                vertical_reference(&t, &mut reference);
-                assert_eq!(fast, reference, "{taps} taps, width {width}");
+                let v = Vertical::new(
+                    weights
+                        .iter()
+                        .map(|&w| w / 16)
+                        .zip(rows.iter().map(|r| r.as_slice())),
+                );
+                for cols in [0..width, width / 3..width, 0..width / 2] {
+                    let mut fast = vec![0; width];
+                    let mut reference = vec![0; width];
+                    v.apply(&mut fast, cols.clone());
+                    v.apply_reference(&mut reference, cols.clone());
+                    assert_eq!(fast, reference, "{taps} taps, width {width}, {cols:?}");
+                    assert!(
+                        fast[..cols.start].iter().all(|&s| s == 0),
+                        "outside untouched"
+                    );
+                }
             }
         }
     }

@@ -22,7 +22,7 @@ use super::pipeline::{Passes, task_rows};
 use super::ring::Ring;
 use super::transfer::Colorspace;
 use super::weights::AxisWeights;
-use kernel::{Horizontal, PAD};
+use kernel::{Horizontal, PAD, Vertical};
 use table::{Codec8, FixedAxis};
 
 /// The most taps an output may have for the fixed-point path. Each weight is within `2^-14`
@@ -152,14 +152,14 @@ impl<const C: usize> Job<'_, C> {
                         }
                         ring.mark_ready(band.end);
                     }
-                    vertical_row(&fy, o, &ring, &mut acc);
+                    vertical_taps(&fy, o, &ring).apply(&mut acc, 0..width);
                     self.codec.encode_row(&acc, out_row);
                 }
             });
     }
 
-    /// The vertical pass first, over decoded source rows in the ring, each result filtered by
-    /// `h` straight away.
+    /// The vertical pass first, over decoded source rows in the ring, [`GROUP`] output rows at
+    /// a time column block by column block, each result then filtered by `h`.
     fn vertical_first(&self, h: &Horizontal<C>, y: &AxisWeights, fy: &FixedAxis, out: &mut [u8]) {
         let stride = h.axis().dst_len() * C;
         let width = self.src_w * C;
@@ -168,32 +168,46 @@ impl<const C: usize> Job<'_, C> {
             .enumerate()
             .for_each(|(t, chunk)| {
                 let outputs = t * task..t * task + chunk.len() / stride;
-                let mut ring = Ring::new(y, outputs.clone(), width, 1, BAND, 0i16);
-                let mut column = self.padded();
+                let mut ring = Ring::new(y, outputs.clone(), width, GROUP, BAND, 0i16);
+                let mut columns: Vec<Vec<i16>> = (0..GROUP).map(|_| self.padded()).collect();
                 let mut filtered = vec![0; stride];
-                for (o, out_row) in outputs.zip(chunk.chunks_exact_mut(stride)) {
-                    while let Some(band) = ring.next_band(o..o + 1, BAND) {
+                for (g, rows) in chunk.chunks_mut(GROUP * stride).enumerate() {
+                    let o0 = outputs.start + g * GROUP;
+                    let group = o0..o0 + rows.len() / stride;
+                    while let Some(band) = ring.next_band(group.clone(), BAND) {
                         for j in band.clone() {
                             self.decode(ring.source_row(j), ring.slot_mut(j));
                         }
                         ring.mark_ready(band.end);
                     }
-                    vertical_row(fy, o, &ring, &mut column[..width]);
-                    h.filter(&column, &mut filtered);
-                    self.codec.encode_row(&filtered, out_row);
+                    let sums: Vec<Vertical> = group.map(|o| vertical_taps(fy, o, &ring)).collect();
+                    for x0 in (0..width).step_by(BLOCK) {
+                        let cols = x0..(x0 + BLOCK).min(width);
+                        for (sum, column) in sums.iter().zip(&mut columns) {
+                            sum.apply(column, cols.clone());
+                        }
+                    }
+                    for (column, out_row) in columns.iter().zip(rows.chunks_exact_mut(stride)) {
+                        h.filter(column, &mut filtered);
+                        self.codec.encode_row(&filtered, out_row);
+                    }
                 }
             });
     }
 }
 
-/// Output row `o` of the vertical table `y` from the rows in `ring`.
-fn vertical_row(y: &FixedAxis, o: usize, ring: &Ring<i16>, out: &mut [i16]) {
+/// Output rows the vertical-first pass computes together, and the samples per column block:
+/// 4 rows of Lanczos 3 shrinking 4x read 37 source rows, 37 KiB per block of 512 samples,
+/// which stay in the 48 KiB L1 cache while the next row reuses 21 of them.
+const GROUP: usize = 4;
+const BLOCK: usize = 512;
+
+/// The taps of output row `o` of the vertical table `y`, over the rows in `ring`.
+fn vertical_taps<'r>(y: &FixedAxis, o: usize, ring: &'r Ring<i16>) -> Vertical<'r> {
     let (first, w) = y.taps(o);
-    let taps: Vec<(i16, &[i16])> = w
-        .iter()
-        .enumerate()
-        .filter(|&(_, &w)| w != 0)
-        .map(|(k, &w)| (w, ring.row(first + k)))
-        .collect();
-    kernel::vertical(&taps, out);
+    Vertical::new(
+        w.iter()
+            .enumerate()
+            .map(move |(k, &w)| (w, if w == 0 { &[][..] } else { ring.row(first + k) })),
+    )
 }
