@@ -109,3 +109,69 @@ fn every_official_scene_renders() {
     }
     assert!(count >= 40, "only {count} scenes found");
 }
+
+/// Speckles of a render against a 3×3-supersampled render of the same scene: pixels more than
+/// `T` levels off the mean of their 9 sub-samples in some channel, where those sub-samples agree
+/// among themselves within `T/2` (no edge, highlight or texture inside the pixel). The centre
+/// sub-sample is the same camera ray as the pixel, so only a ray that self-intersected or leaked
+/// through an edge can make one: aliasing cannot. Returns (speckles, pixels tested).
+fn speckles(scene: &toolkit::trace::scene::Scene, precision: Precision) -> (usize, usize) {
+    const T: u8 = 32;
+    let opts = RenderOptions {
+        precision,
+        ..RenderOptions::default()
+    };
+    let ours = render(scene, &opts).unwrap().film.to_rgb8();
+    let mut big = scene.clone();
+    big.film = FilmSize {
+        width: scene.film.width * 3,
+        height: scene.film.height * 3,
+    };
+    let fine = render(&big, &opts).unwrap().film.to_rgb8();
+    let (w, h) = ours.dimensions();
+    let (mut speckles, mut uniform) = (0, 0);
+    for y in 0..h {
+        for x in 0..w {
+            let a = ours.get_pixel(x, y).0;
+            let (mut lo, mut hi, mut sum) = ([255u8; 3], [0u8; 3], [0u32; 3]);
+            for j in 0..3 {
+                for i in 0..3 {
+                    let p = fine.get_pixel(3 * x + i, 3 * y + j).0;
+                    for c in 0..3 {
+                        lo[c] = lo[c].min(p[c]);
+                        hi[c] = hi[c].max(p[c]);
+                        sum[c] += p[c] as u32;
+                    }
+                }
+            }
+            if (0..3).any(|c| hi[c] - lo[c] > T / 2) {
+                continue;
+            }
+            uniform += 1;
+            speckles += (0..3).any(|c| a[c].abs_diff(((sum[c] + 4) / 9) as u8) > T) as usize;
+        }
+    }
+    (speckles, uniform)
+}
+
+#[test]
+fn glass_bottles_render_without_speckles() {
+    let Some(shared) = shared_dir() else { return };
+    for name in ["bottle.txt", "bottle-nolabel.txt"] {
+        let path = shared.join("scenes/guy2017").join(name);
+        let mut scene = parse::read_scene(&path, Options::default()).unwrap().scene;
+        scene.film = FilmSize {
+            width: 200,
+            height: 150,
+        };
+        for precision in [Precision::F32, Precision::F64] {
+            let (speckles, uniform) = speckles(&scene, precision);
+            eprintln!(
+                "{name} {precision}: {speckles} speckles in {uniform} edge-free pixels \
+                 (> 32 levels off their 3×3-supersampled value)"
+            );
+            assert!(uniform > 20_000, "{name}: {uniform}");
+            assert_eq!(speckles, 0, "{name} {precision}");
+        }
+    }
+}
