@@ -9,6 +9,8 @@ use clap::Subcommand;
 use image::DynamicImage;
 use toolkit::io::{self, Location};
 use toolkit::resample::{FilterStudy, filter_tradeoff};
+use toolkit::trace::tradeoff::{bvh_tradeoff, far_scene, precision_tradeoff};
+use toolkit::trace::{demo, parse};
 use toolkit::tradeoff::{Table, chart};
 
 use super::common::write_json;
@@ -28,6 +30,36 @@ enum Knob {
     /// Resampling filters: a zone plate downsized with each, against the ideal low-pass
     /// (aliasing above Nyquist, detail below it) and the area-averaged zone plate.
     Resize(ResizeArgs),
+    /// Tracer precision: f32 vs f64 render time and pixel difference (against f64) on the
+    /// built-in demo, the given scene files and generated far-from-origin scenes.
+    Precision(PrecisionArgs),
+    /// BVH vs brute-force closest-hit time per ray as the triangle count grows (icospheres of
+    /// 20·4ⁿ triangles), with the log-log slopes.
+    Bvh(BvhArgs),
+}
+
+/// Arguments of `toolkit tradeoff precision`.
+#[derive(Debug, clap::Args)]
+struct PrecisionArgs {
+    /// Course scene files to measure besides the demo and the generated scenes.
+    scenes: Vec<std::path::PathBuf>,
+    /// Timed renders per scene and precision (the median is reported).
+    #[arg(long, value_name = "N", default_value_t = 3)]
+    runs: usize,
+}
+
+/// Arguments of `toolkit tradeoff bvh`.
+#[derive(Debug, clap::Args)]
+struct BvhArgs {
+    /// Largest mesh, in triangles (icospheres of 20·4ⁿ up to this).
+    #[arg(long, value_name = "N", default_value_t = 1_310_720)]
+    max_triangles: usize,
+    /// Rays per mesh size.
+    #[arg(long, value_name = "N", default_value_t = 2000)]
+    rays: usize,
+    /// Brute force stops before a size whose rays would take longer than this (seconds).
+    #[arg(long, value_name = "S", default_value_t = 20.0)]
+    brute_limit: f64,
 }
 
 /// Arguments of `toolkit tradeoff resize`.
@@ -62,6 +94,22 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             factor: a.factor,
             runs: a.runs,
         })?,
+        Knob::Precision(a) => {
+            let mut scenes = vec![("demo".to_string(), demo::scene())];
+            for path in &a.scenes {
+                let parsed = parse::read_scene(path, parse::Options::default())?;
+                let name = path.file_name().map_or_else(
+                    || path.display().to_string(),
+                    |n| n.to_string_lossy().into_owned(),
+                );
+                scenes.push((name, parsed.scene));
+            }
+            for offset in [0.0, 1e3, 1e5] {
+                scenes.push((format!("far@{offset:e}"), far_scene(offset)));
+            }
+            precision_tradeoff(&scenes, a.runs)?
+        }
+        Knob::Bvh(a) => bvh_tradeoff(a.max_triangles, a.rays.max(1), a.brute_limit),
     };
     report(&table, &args.report)?;
     Ok(ExitCode::SUCCESS)

@@ -19,3 +19,4 @@ pub mod render;
 pub mod scene;
 pub mod spawn;
 pub mod stats;
+pub mod tradeoff;
