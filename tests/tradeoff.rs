@@ -66,3 +66,54 @@ fn a_factor_that_does_not_reduce_is_a_clear_error() {
         "toolkit: a 64x64 zone plate reduced 1 times: expected a factor from 2 to the size\n"
     );
 }
+
+#[test]
+fn the_bvh_table_gives_the_slopes_and_brute_force_grows_linearly() {
+    let dir = Dir::new();
+    let out = toolkit(&dir)
+        .args([
+            "tradeoff",
+            "bvh",
+            "--max-triangles",
+            "5120",
+            "--rays",
+            "100",
+        ])
+        .args(["--json", "--plot", "bvh.png"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", stderr_of(&out));
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let rows = v["rows"].as_array().unwrap();
+    // 20, 80, 320, 1280, 5120 triangles, each with the BVH and brute force.
+    assert_eq!(rows.len(), 10);
+    assert!(v["job"].as_str().unwrap().contains("log-log slope bvh"));
+    let per_ray = |name: &str| {
+        rows.iter().find(|r| r["setting"] == name).unwrap()["per ray"]
+            .as_f64()
+            .unwrap()
+    };
+    assert!(per_ray("brute 5120") > 10.0 * per_ray("bvh 5120"));
+    assert!(open(dir.path("bvh.png")).width() > 100);
+}
+
+#[test]
+fn the_precision_table_has_an_f32_and_an_f64_row_per_scene() {
+    let dir = Dir::new();
+    let out = toolkit(&dir)
+        .args(["tradeoff", "precision", "--runs", "1", "--json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", stderr_of(&out));
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let rows = v["rows"].as_array().unwrap();
+    // The demo and three generated far scenes.
+    assert_eq!(rows.len(), 8);
+    let off = |name: &str| {
+        rows.iter().find(|r| r["setting"] == name).unwrap()["pixels>1"]
+            .as_f64()
+            .unwrap()
+    };
+    assert_eq!(off("demo f64"), 0.0);
+    assert!(off("far@1e5 f32") > 100.0);
+}

@@ -164,8 +164,8 @@ pub fn bvh_tradeoff(max_triangles: usize, rays: usize, brute_limit_s: f64) -> Ta
         bvh_pts.push((tris as f64, per_ray));
         rows.push(Row {
             setting: format!("bvh {tris}"),
-            seconds: per_ray,
-            values: vec![(tris as f64).log10(), build * 1e3],
+            seconds: bvh_s,
+            values: vec![(tris as f64).log10(), per_ray * 1e6, build * 1e3],
         });
         if brute_stopped.is_none() {
             let start = Instant::now();
@@ -178,8 +178,8 @@ pub fn bvh_tradeoff(max_triangles: usize, rays: usize, brute_limit_s: f64) -> Ta
             brute_pts.push((tris as f64, s / rays as f64));
             rows.push(Row {
                 setting: format!("brute {tris}"),
-                seconds: s / rays as f64,
-                values: vec![(tris as f64).log10(), 0.0],
+                seconds: s,
+                values: vec![(tris as f64).log10(), s / rays as f64 * 1e6, 0.0],
             });
             if s * 4.0 > brute_limit_s {
                 brute_stopped = Some(tris);
@@ -191,7 +191,8 @@ pub fn bvh_tradeoff(max_triangles: usize, rays: usize, brute_limit_s: f64) -> Ta
     });
     Table {
         job: format!(
-            "closest hit of {rays} rays from inside an icosphere, f32, one thread; time per ray vs triangles: \
+            "closest hit of {rays} rays (the time column) from inside an icosphere, f32, one thread; \
+             time per ray vs triangles: \
              log-log slope bvh {:.2}, brute force {:.2}{stop}",
             slope(&bvh_pts),
             slope(&brute_pts)
@@ -200,6 +201,7 @@ pub fn bvh_tradeoff(max_triangles: usize, rays: usize, brute_limit_s: f64) -> Ta
         knob: "method n".into(),
         measures: vec![
             Measure::new("log10 n", "", false),
+            Measure::new("per ray", "us", false),
             Measure::new("build", "ms", false),
         ],
         charted: 0,
