@@ -25,3 +25,4 @@ pub mod scene;
 pub mod spawn;
 pub mod stats;
 pub mod tiling;
+pub mod tradeoff;
