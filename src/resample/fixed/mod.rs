@@ -135,7 +135,7 @@ impl<const C: usize> Job<'_, C> {
             .enumerate()
             .for_each(|(t, chunk)| {
                 let outputs = t * task..t * task + chunk.len() / width;
-                let mut ring = Ring::new(y, outputs.clone(), width, 1, BAND, 0i16);
+                let mut ring = Ring::new(y, outputs.clone(), staggered(width), 1, BAND, 0i16);
                 let mut row = self.padded();
                 let mut acc = vec![0; width];
                 for (o, out_row) in outputs.zip(chunk.chunks_exact_mut(width)) {
@@ -145,7 +145,7 @@ impl<const C: usize> Job<'_, C> {
                             match h {
                                 Some(h) => {
                                     self.decode(r, &mut row);
-                                    h.filter(&row, ring.slot_mut(j));
+                                    h.filter(&row, &mut ring.slot_mut(j)[..width]);
                                 }
                                 None => self.decode(r, ring.slot_mut(j)),
                             }
@@ -168,7 +168,7 @@ impl<const C: usize> Job<'_, C> {
             .enumerate()
             .for_each(|(t, chunk)| {
                 let outputs = t * task..t * task + chunk.len() / stride;
-                let mut ring = Ring::new(y, outputs.clone(), width, GROUP, BAND, 0i16);
+                let mut ring = Ring::new(y, outputs.clone(), staggered(width), GROUP, BAND, 0i16);
                 let mut columns: Vec<Vec<i16>> = (0..GROUP).map(|_| self.padded()).collect();
                 let mut filtered = vec![0; stride];
                 for (g, rows) in chunk.chunks_mut(GROUP * stride).enumerate() {
@@ -201,6 +201,15 @@ impl<const C: usize> Job<'_, C> {
 /// which stay in the 48 KiB L1 cache while the next row reuses 21 of them.
 const GROUP: usize = 4;
 const BLOCK: usize = 512;
+
+/// The length of a ring slot holding rows of `samples`: a little longer, so that slots do not
+/// start a multiple of 4 KiB apart. At such strides (a 4096-pixel RGB row is 24 KiB) the same
+/// columns of every row fall in one L1 cache set, and a vertical pass reading 25 of them
+/// evicts its own rows (measured: 1.4x slower).
+fn staggered(samples: usize) -> usize {
+    let slot = samples + 32;
+    if (2 * slot) % 4096 == 0 { slot + 32 } else { slot }
+}
 
 /// The taps of output row `o` of the vertical table `y`, over the rows in `ring`.
 fn vertical_taps<'r>(y: &FixedAxis, o: usize, ring: &'r Ring<i16>) -> Vertical<'r> {
