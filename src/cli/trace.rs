@@ -167,6 +167,13 @@ fn print_stats(r: &Rendered, parse: Duration, write: Duration) {
     println!("  BVH nodes   {:>12}", c.traversal.node_tests);
     let (nodes, prims, skipped) = r.bvh_size;
     println!("bvh: {nodes} nodes over {prims} primitives ({skipped} zero-area triangles left out)");
+    let per = |v: f64| v / prims.max(1) as f64;
+    println!(
+        "bvh memory: {:.1} MiB, {:.0} bytes per primitive; build {:.0} ns per primitive",
+        r.bvh_bytes as f64 / (1 << 20) as f64,
+        per(r.bvh_bytes as f64),
+        per(r.timings.bvh.as_secs_f64() * 1e9)
+    );
     println!("time (ms):");
     println!("  parse       {:>10.2}", ms(parse));
     println!("  plan        {:>10.2}", ms(r.timings.plan));

@@ -154,6 +154,12 @@ impl<R: Real> Bvh<R> {
         self.nodes.len()
     }
 
+    /// Bytes held by the nodes and the primitives (what `--stats` reports per primitive).
+    pub fn memory_bytes(&self) -> usize {
+        self.nodes.len() * std::mem::size_of::<Node<R>>()
+            + self.primitives.len() * std::mem::size_of::<Primitive<R>>()
+    }
+
     /// Zero-area triangles left out at build time.
     pub fn skipped_degenerate(&self) -> usize {
         self.skipped_degenerate
@@ -531,6 +537,43 @@ mod tests {
         assert!(hits > 500, "the test must exercise hits: {hits}");
         // The hierarchy must prune: far fewer primitive tests than brute force's 600 per ray.
         assert!(counts.primitive_tests < 3000 * 2 * 600 / 10, "{counts:?}");
+    }
+
+    #[test]
+    fn f32_nodes_are_32_bytes_and_half_the_memory() {
+        assert_eq!(std::mem::size_of::<Node<f32>>(), 32);
+        let mesh = crate::trace::generate::Mesh::icosphere(3);
+        let tris = |f: &[u32; 3]| f.map(|i| mesh.vertices[i as usize]);
+        let f32s: Vec<Primitive<f32>> = mesh
+            .faces
+            .iter()
+            .map(|f| {
+                Primitive::Triangle(TriangleGeom {
+                    p: tris(f).map(Vector::from_dvec3),
+                    n: None,
+                    material: 0,
+                })
+            })
+            .collect();
+        let f64s: Vec<Primitive<f64>> = mesh
+            .faces
+            .iter()
+            .map(|f| {
+                Primitive::Triangle(TriangleGeom {
+                    p: tris(f),
+                    n: None,
+                    material: 0,
+                })
+            })
+            .collect();
+        let (a, b) = (Bvh::from_primitives(f32s), Bvh::from_primitives(f64s));
+        assert_eq!(a.node_count(), b.node_count());
+        assert!(
+            a.memory_bytes() * 10 < b.memory_bytes() * 6,
+            "{} {}",
+            a.memory_bytes(),
+            b.memory_bytes()
+        );
     }
 
     #[test]

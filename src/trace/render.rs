@@ -86,6 +86,8 @@ pub struct Rendered {
     pub plan: Plan,
     /// BVH size: (nodes, primitives, zero-area triangles left out).
     pub bvh_size: (usize, usize, usize),
+    /// Bytes of the BVH's nodes and primitives.
+    pub bvh_bytes: usize,
 }
 
 /// Render `scene` in the precision `opts` asks for.
@@ -138,6 +140,7 @@ fn render_in<R: Real>(scene: &Scene, opts: &RenderOptions<'_>) -> Result<Rendere
             bvh.primitive_count(),
             bvh.skipped_degenerate(),
         ),
+        bvh_bytes: bvh.memory_bytes(),
         plan,
     })
 }
