@@ -1,8 +1,8 @@
 //! Dithering, in memory (no decoding, no encoding).
 //!
 //! ```text
-//! CARGO_TARGET_DIR=/work/target-dither cargo bench --bench dither
-//! CARGO_TARGET_DIR=/work/target-dither cargo bench --bench dither -- nearest   # one group
+//! CARGO_TARGET_DIR=/work/target-dither2 cargo bench --bench dither
+//! CARGO_TARGET_DIR=/work/target-dither2 cargo bench --bench dither -- nearest   # one group
 //! ```
 //!
 //! * `nearest`: the grid search against the linear scan it replaces, on one million seeded
@@ -10,7 +10,8 @@
 //! * `dither_4096`: the issue's case, a 4096x4096 photo-like input (`~/peers/data/photo4k.png`
 //!   when present, else the colour-wheel pattern) to 16 colours: Floyd–Steinberg with the palette
 //!   generated (histogram, median cut, k-means, included in the time) and given, and bayer8 with
-//!   a given palette.
+//!   a given palette; and the first on a one-thread pool (error diffusion runs as a wavefront
+//!   of rows on `rayon::current_num_threads()` threads).
 
 use std::hint::black_box;
 use std::path::PathBuf;
@@ -97,6 +98,14 @@ fn dither_4096(c: &mut Criterion) {
             b.iter(|| dither::dither(black_box(&img), choice, opts).unwrap())
         });
     }
+    // The wavefront's gain: the same call with every stage on one thread.
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    group.bench_function("floyd-steinberg/generated16/1-thread", |b| {
+        b.iter(|| one.install(|| dither::dither(black_box(&img), &generate, &fs).unwrap()))
+    });
     group.finish();
 }
 

@@ -83,6 +83,24 @@ fn indexed_png_decodes_to_exactly_what_stats_reports() {
     }
     assert_eq!(rows.iter().map(|r| r.1).sum::<u64>(), 48 * 32);
     assert!(stdout.contains("perceptual error"), "{stdout}");
+    // The same numbers as JSON.
+    let (_, json) = ok(
+        &gradient(),
+        "out2.png",
+        &["--colors", "6", "--stats", "--json"],
+    );
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let entries = v["entries"].as_array().unwrap();
+    assert_eq!(entries.len(), 6);
+    for (e, (hex, count)) in entries.iter().zip(&rows) {
+        assert_eq!(
+            (e["color"].as_str().unwrap(), e["pixels"].as_u64().unwrap()),
+            (hex.as_str(), *count)
+        );
+    }
+    assert_eq!(v["distinct_colors_used"], 6);
+    let mean = v["delta_e_mean"].as_f64().unwrap();
+    assert!(mean > 0.0 && mean < 0.05, "{mean}");
 }
 
 #[test]
@@ -223,6 +241,16 @@ fn custom_matrices_match_the_built_ins_and_report_errors() {
     )
     .unwrap();
     std::fs::write(dir.path("bad.txt"), "diffusion 16\n- * 7\n3 5\n").unwrap();
+    std::fs::write(
+        dir.path("fs.json"),
+        "{\"kind\": \"diffusion\", \"divisor\": 16,\n \"rows\": [[\"-\", \"*\", 7], [3, 5, 1]]}",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.path("bad.json"),
+        "{\"kind\": \"diffusion\", \"divisor\": 16,\n \"rows\": [[\"-\", \"*\", 7], [3, 5]]}",
+    )
+    .unwrap();
     let run = |args: &[&str], out: &str| {
         let o = toolkit(&dir)
             .args(["dither", &input, out, "--palette", "cga"])
@@ -233,6 +261,17 @@ fn custom_matrices_match_the_built_ins_and_report_errors() {
         std::fs::read(dir.path(out)).unwrap()
     };
     assert_eq!(run(&["--matrix", "fs.txt"], "a.png"), run(&[], "b.png"));
+    assert_eq!(run(&["--matrix", "fs.json"], "j.png"), run(&[], "b.png"));
+    let o = toolkit(&dir)
+        .args(["dither", &input, "e.png", "--matrix", "bad.json"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr_of(&o).contains("bad.json:2:32: expected 3 entries, as in the first row, found 2"),
+        "{}",
+        stderr_of(&o)
+    );
     assert_eq!(
         run(&["--matrix", "b4.txt"], "c.png"),
         run(&["--method", "bayer4"], "d.png")
@@ -337,8 +376,10 @@ fn palettes_lists_the_builtins_and_plots_them() {
         );
     }
     let plot = open(dir.path("all.png")).to_rgb8();
-    assert_eq!(plot.width(), 32 * 24);
-    assert_eq!(plot.get_pixel(30, 5).0, [255; 3]); // bw's second swatch
+    // Labelled: 16 swatches of 40 pixels per row; bw's band is first, under its title.
+    assert_eq!(plot.width(), 16 * 40 + 8);
+    assert_eq!(plot.get_pixel(4 + 18, 4 + 16 + 13).0, [0; 3]); // bw's first swatch
+    assert_eq!(plot.get_pixel(4 + 40 + 18, 4 + 16 + 13).0, [255; 3]); // and its second
     let one = toolkit(&dir)
         .args(["palettes", "gameboy"])
         .output()

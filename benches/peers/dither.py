@@ -12,7 +12,8 @@ the input (``toolkit compare IN OUT --metric delta-e``, sigma 1 pixel):
   script checks whether each output is dithered, see below).
 * ``remap16``: Floyd–Steinberg to a given palette (the 16 colours our first run chose, as a
   swatch PNG): ours ``--palette pal.png``; ImageMagick ``-dither FloydSteinberg -remap pal.png``;
-  Pillow ``quantize(palette=..., dither=FLOYDSTEINBERG)``.
+  Pillow ``quantize(palette=..., dither=FLOYDSTEINBERG)``; didder ``-p "HEX ..." edm FloydSteinberg``
+  when installed (it has no palette generation).
 * ``bayer8``: ordered 8x8. ImageMagick's ``-ordered-dither o8x8`` thresholds each channel to 2
   levels, which is the 8-colour palette ``rgb8``; ours ``--method bayer8 --palette rgb8`` makes
   the same 8 colours. Ours with the 16-colour palette too.
@@ -32,6 +33,7 @@ Setup: see ``benches/peers/yuv_invert.py`` (peers in ``~/peers``, images from
 import argparse
 import json
 import os
+import shutil
 import statistics
 import subprocess
 import sys
@@ -45,6 +47,9 @@ from yuv_invert import CONVERT, POLICY
 
 REPO = Path(__file__).resolve().parents[2]
 PNGQUANT = "/usr/bin/pngquant"
+# didder (Go): `go install github.com/makeworld-the-better-one/didder@latest`; skipped if absent.
+DIDDER = shutil.which("didder") or next(
+    (str(p) for p in [Path.home() / "go" / "bin" / "didder"] if p.exists()), None)
 PILLOW = """
 import sys
 from PIL import Image
@@ -52,6 +57,9 @@ src, dst, mode = sys.argv[1], sys.argv[2], sys.argv[3]
 img = Image.open(src).convert("RGB")
 if mode == "fs16":
     out = img.quantize(16, dither=Image.Dither.FLOYDSTEINBERG)
+elif mode == "iq16":
+    import imagequant
+    out = imagequant.quantize_pil_image(img.convert("RGBA"), dithering_level=1.0, max_colors=16)
 else:
     pal = Image.open(sys.argv[4]).convert("RGB").quantize(16, method=Image.Quantize.MEDIANCUT)
     out = img.quantize(palette=pal, dither=Image.Dither.FLOYDSTEINBERG)
@@ -90,6 +98,9 @@ def main():
     pal = tmp / "pal.png"
     subprocess.run([tk, "dither", src, str(tmp / "first.png"), "--colors", "16", "--palette-out", str(pal)],
                    check=True, env=env)
+    subprocess.run([tk, "dither", src, str(tmp / "first.png"), "--colors", "16", "--palette-out",
+                    str(tmp / "pal.txt")], check=True, env=env)
+    hexes = " ".join(line.strip().lstrip("#") for line in (tmp / "pal.txt").read_text().split())
     py = sys.executable
     o = lambda name: str(tmp / name)
     cases = {
@@ -98,6 +109,7 @@ def main():
             "imagemagick": [CONVERT, src, "-dither", "FloydSteinberg", "-colors", "16", o("im_fs16.png")],
             "pngquant": [PNGQUANT, "16", "--force", "--output", o("pq_fs16.png"), src],
             "pillow": [py, o("pillow.py"), src, o("pil_fs16.png"), "fs16"],
+            "imagequant-py": [py, o("pillow.py"), src, o("iq_fs16.png"), "iq16"],
         },
         "remap16": {
             "toolkit": [tk, "dither", src, o("tk_remap16.png"), "--palette", str(pal)],
@@ -110,6 +122,11 @@ def main():
             "imagemagick": [CONVERT, src, "-ordered-dither", "o8x8", o("im_bayer8.png")],
         },
     }
+    if DIDDER:
+        cases["remap16"]["didder"] = [DIDDER, "-p", hexes, "-i", src, "-o", o("dd_remap16.png"), "edm",
+                                      "FloydSteinberg"]
+        cases["bayer8"]["didder 16"] = [DIDDER, "-p", hexes, "-i", src, "-o", o("dd_bayer8.png"), "odm",
+                                        "bayer", "8x8"]
     times = {c: {n: [] for n in cmds} for c, cmds in cases.items()}
     for r in range(args.rounds):
         for case, cmds in cases.items():
@@ -120,7 +137,11 @@ def main():
     results = []
     for case, cmds in cases.items():
         for n, cmd in cmds.items():
-            out = {"pngquant": cmd[4], "pillow": cmd[3]}.get(n, cmd[3] if n.startswith("toolkit") else cmd[-1])
+            if n.startswith("didder"):
+                out = cmd[cmd.index("-o") + 1]
+            else:
+                out = {"pngquant": cmd[4], "pillow": cmd[3], "imagequant-py": cmd[3]}.get(
+                    n, cmd[3] if n.startswith("toolkit") else cmd[-1])
             de = float(subprocess.run([tk, "compare", src, out, "--metric", "delta-e"], check=True,
                                       capture_output=True, text=True, env=env).stdout)
             near = o("near.png")

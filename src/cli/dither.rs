@@ -17,7 +17,9 @@ use toolkit::dither::{
 use toolkit::io::{self, Location, OutputFormat, ReadOptions};
 use toolkit::metrics;
 
-use super::common::{InputOptions, OutputOptions};
+use serde::Serialize;
+
+use super::common::{InputOptions, OutputOptions, write_json};
 
 /// Arguments of `toolkit dither`.
 #[derive(Debug, clap::Args)]
@@ -27,7 +29,16 @@ file, a text file of #rrggbb lines, an image (its distinct colours), or an inlin
 \"#000000,#ff0000,...\". Without --palette, --colors 256 colours are generated from the image.\n\
 Methods: none, threshold, random, bayer2|4|8|16, blue-noise, halftone4|6|8, floyd-steinberg, \
 false-floyd-steinberg, jarvis-judice-ninke, stucki, burkes, sierra, sierra-2row, sierra-lite, \
-atkinson, riemersma; or --matrix FILE (a kernel or threshold matrix, format in README).\n\
+atkinson, riemersma; or --matrix FILE, a kernel or threshold matrix in a text format:\n  \
+diffusion 16      # divisor; '#' starts a comment\n  \
+- * 7             # '*' this pixel, '-' nothing; rows below follow\n  \
+3 5 1\n  \
+threshold 4       # levels (default: largest rank + 1); ranks tile the image\n  \
+0 2\n  \
+3 1\n\
+or the same as JSON (\"kind\" first): {\"kind\": \"diffusion\", \"divisor\": 16, \"rows\": \
+[[\"-\", \"*\", 7], [3, 5, 1]]} or {\"kind\": \"threshold\", \"levels\": 4, \"rows\": [[0, 2], [3, 1]]}. \
+Errors name the file, line and column.\n\
 Output: .png is an indexed PNG at the smallest bit depth (RGB if the palette has over 256 \
 colours), .gif an indexed GIF (256 colours at most), any other format plain RGB(A)."
 )]
@@ -48,7 +59,7 @@ pub struct Args {
     /// Dithering method (see below).
     #[arg(long, value_parser = parse_method, default_value = "floyd-steinberg")]
     method: Method,
-    /// A custom error-diffusion kernel or threshold matrix from a text file (overrides --method).
+    /// A custom error-diffusion kernel or threshold matrix, text or JSON (see below).
     #[arg(long, value_name = "FILE", conflicts_with = "method")]
     matrix: Option<String>,
     /// Alternate the direction of error diffusion row by row.
@@ -80,6 +91,9 @@ pub struct Args {
     /// Print the palette, each colour's pixel count and the perceptual error (as `compare`).
     #[arg(long)]
     stats: bool,
+    /// With --stats: print them as JSON.
+    #[arg(long, requires = "stats")]
+    json: bool,
     #[command(flatten)]
     input_options: InputOptions,
     #[command(flatten)]
@@ -173,12 +187,17 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         write_palette(&palette, Path::new(path))?;
     }
     if args.stats {
-        let report = stats_text(&img, &palette, &out)?;
+        let stats = Stats::new(&img, &palette, &out)?;
         // Keep standard output for the image when it goes there.
-        if location == Location::Std {
-            eprint!("{report}");
+        let mut sink: Box<dyn Write> = if location == Location::Std {
+            Box::new(std::io::stderr())
         } else {
-            print!("{report}");
+            Box::new(std::io::stdout())
+        };
+        if args.json {
+            write_json(&mut sink, &stats)?;
+        } else {
+            write!(sink, "{}", stats.text())?;
         }
     }
     Ok(ExitCode::SUCCESS)
@@ -245,43 +264,96 @@ fn write_palette(palette: &Palette, path: &Path) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The palette with use counts, and the perceptual error of the result.
-fn stats_text(
-    img: &image::DynamicImage,
-    palette: &Palette,
-    out: &IndexedImage,
-) -> anyhow::Result<String> {
-    let counts = out.counts();
-    let total = (out.width() as u64 * out.height() as u64) as f64;
-    let opaque = out.palette().iter().filter(|c| c[3] == 255).count();
-    let mut text = format!(
-        "palette: {}, {} colours{}\n index  colour    pixels     share\n",
-        palette.name(),
-        opaque,
-        if opaque < out.palette().len() {
-            " + transparent"
-        } else {
-            ""
-        }
-    );
-    for (i, (c, n)) in out.palette().iter().zip(&counts).enumerate() {
-        let name = if c[3] == 255 {
-            hex(&[c[0], c[1], c[2]])
-        } else {
-            "transparent".to_string()
-        };
-        text += &format!(
-            "{i:6}  {name:<8} {n:>9}  {:7.3}%\n",
-            100.0 * *n as f64 / total
-        );
+/// What `--stats` reports: the palette with use counts, and the perceptual error.
+#[derive(Debug, Serialize)]
+struct Stats {
+    /// The palette's name.
+    palette: String,
+    /// Every entry of the output's palette, in index order.
+    entries: Vec<StatsEntry>,
+    /// Entries used by at least one pixel.
+    distinct_colors_used: usize,
+    /// Blur of the error measure, in pixels.
+    sigma: f64,
+    /// Mean and 95th percentile of the blurred Oklab ΔE (as `toolkit compare`).
+    delta_e_mean: f64,
+    delta_e_p95: f64,
+}
+
+#[derive(Debug, Serialize)]
+struct StatsEntry {
+    index: usize,
+    /// `#rrggbb`, or `transparent`.
+    color: String,
+    pixels: u64,
+    share: f64,
+}
+
+impl Stats {
+    fn new(
+        img: &image::DynamicImage,
+        palette: &Palette,
+        out: &IndexedImage,
+    ) -> anyhow::Result<Stats> {
+        let counts = out.counts();
+        let total = (out.width() as u64 * out.height() as u64) as f64;
+        let entries = out
+            .palette()
+            .iter()
+            .zip(&counts)
+            .enumerate()
+            .map(|(index, (c, &pixels))| StatsEntry {
+                index,
+                color: if c[3] == 255 {
+                    hex(&[c[0], c[1], c[2]])
+                } else {
+                    "transparent".to_string()
+                },
+                pixels,
+                share: pixels as f64 / total,
+            })
+            .collect();
+        let sigma = metrics::CompareOptions::default().sigma;
+        let de = metrics::perceptual(img, &out.to_image(), sigma)?;
+        Ok(Stats {
+            palette: palette.name().to_string(),
+            entries,
+            distinct_colors_used: counts.iter().filter(|&&n| n > 0).count(),
+            sigma,
+            delta_e_mean: de.mean,
+            delta_e_p95: de.p95,
+        })
     }
-    let sigma = metrics::CompareOptions::default().sigma;
-    let de = metrics::perceptual(img, &out.to_image(), sigma)?;
-    text += &format!(
-        "distinct colours used: {}\nperceptual error (Oklab ΔE after a {sigma}-pixel blur, as `toolkit compare`): mean {:.5}, p95 {:.5}\n",
-        counts.iter().filter(|&&n| n > 0).count(),
-        de.mean,
-        de.p95
-    );
-    Ok(text)
+
+    fn text(&self) -> String {
+        let opaque = self
+            .entries
+            .iter()
+            .filter(|e| e.color != "transparent")
+            .count();
+        let mut text = format!(
+            "palette: {}, {} colours{}\n index  colour    pixels     share\n",
+            self.palette,
+            opaque,
+            if opaque < self.entries.len() {
+                " + transparent"
+            } else {
+                ""
+            }
+        );
+        for e in &self.entries {
+            text += &format!(
+                "{:6}  {:<8} {:>9}  {:7.3}%\n",
+                e.index,
+                e.color,
+                e.pixels,
+                100.0 * e.share
+            );
+        }
+        text += &format!(
+            "distinct colours used: {}\nperceptual error (Oklab ΔE after a {}-pixel blur, as `toolkit compare`): mean {:.5}, p95 {:.5}\n",
+            self.distinct_colors_used, self.sigma, self.delta_e_mean, self.delta_e_p95
+        );
+        text
+    }
 }

@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use serde::Serialize;
 use toolkit::dither::builtin::{BUILTINS, Builtin};
 use toolkit::dither::palette::hex;
-use toolkit::dither::swatch::{CELL, COLUMNS, sheet};
+use toolkit::dither::swatch::{COLUMNS, LABELLED_COLUMNS, labelled_sheet};
 use toolkit::dither::{DitherError, Palette};
 
 use super::common::{OutputOptions, print_json};
@@ -16,8 +16,8 @@ use super::common::{OutputOptions, print_json};
 #[derive(Debug, clap::Args)]
 #[command(
     after_help = "Swatches are drawn with 24-bit terminal colours when standard output is a \
-terminal. The --plot image has one band per palette in the listed order, 24-pixel swatches, 32 per \
-row."
+terminal. The --plot image has one band per palette in the listed order, titled with its name \
+and size, 16 swatches per row, each labelled with its hex code."
 )]
 pub struct Args {
     /// Show only this palette, one colour per line.
@@ -48,7 +48,8 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     };
     let palettes: Vec<Palette> = chosen.iter().map(|b| b.palette()).collect();
     if let Some(path) = &args.plot {
-        args.output.write(&sheet(&palettes).into(), path)?;
+        let named: Vec<(&str, &Palette)> = chosen.iter().map(|b| b.name).zip(&palettes).collect();
+        args.output.write(&labelled_sheet(&named).into(), path)?;
     }
     let color = std::io::stdout().is_terminal();
     if args.json {
@@ -74,7 +75,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     }
     if args.plot.is_some() && args.name.is_none() && !args.json {
         println!(
-            "(plot: one band per palette in this order, {CELL}-pixel swatches, {COLUMNS} per row)"
+            "(plot: one band per palette in this order, {LABELLED_COLUMNS} labelled swatches per row)"
         );
     }
     Ok(ExitCode::SUCCESS)

@@ -10,7 +10,10 @@
 //!
 //! `serpentine` runs odd rows right to left with the kernel mirrored, which breaks up the
 //! diagonal "worms" of a fixed scan direction; `strength` scales the error handed on (0 is
-//! nearest colour, 1 the full kernel). Transparent pixels neither take nor give error.
+//! nearest colour, 1 the full kernel). Transparent pixels neither take nor give error. An error
+//! larger than the palette can pay back near the chosen colour is damped ([`payback_limits`]).
+
+use std::sync::atomic::{AtomicU32, AtomicUsize, Ordering};
 
 use super::TRANSPARENT;
 use super::matrix::{Matrix, parse_matrix};
@@ -130,8 +133,48 @@ impl ErrorDiffusion {
 /// back (a colour outside its gamut) is dropped instead of growing without bound.
 pub(crate) const OVERSHOOT: f32 = 1.0;
 
+/// The share of an error too large for the palette to pay back that is still handed on.
+const DAMPING: f32 = 0.75;
+
+/// Per palette colour, the squared working-space distance to the nearest other (distinct)
+/// colour: the largest error a mix of that colour with its neighbour needs to carry. An error
+/// beyond it means the value lies where no mix of nearby palette colours reaches (outside the
+/// palette's hull, or far across it), so handing it all on makes streaks of wrong colour
+/// ("error bleeding") instead of reproducing the area; such errors are damped to [`DAMPING`],
+/// as libimagequant damps its large errors. Inside the hull nothing changes: dithering grey to
+/// black and white never carries more than the black–white distance, so the tests' averages
+/// hold. On the 4096² photo to 16 colours this lowers the blurred-Oklab error from 0.0233 to
+/// 0.0183 (measured; a limit of 2× the distance gave 0.0182, ½× 0.0185; one limit for all
+/// colours, the largest such distance, 0.0195).
+fn payback_limits(colors: &[[f32; 3]]) -> Vec<f32> {
+    colors
+        .iter()
+        .map(|a| {
+            colors
+                .iter()
+                .filter(|b| *b != a)
+                .map(|b| (0..3).map(|c| (a[c] - b[c]).powi(2)).sum::<f32>())
+                .fold(f32::INFINITY, f32::min)
+        })
+        .collect()
+}
+
+/// Pixels a row does between two reports of its progress to the row below.
+const BLOCK: usize = 64;
+/// Images smaller than this are diffused on one thread (the threads would cost more).
+const PARALLEL_PIXELS: usize = 1 << 16;
+
 /// Diffuse `work` over the palette of `search` into `out` (palette indices, or
 /// [`TRANSPARENT`]).
+///
+/// Rows run as a wavefront on `rayon::current_num_threads()` threads, row `y` on thread
+/// `y % threads`: row `y` may work on pixel `x` once row `y - 1` is past `x + 2·reach` (its
+/// last write to any column row `y` is about to touch). Every error cell then receives its
+/// additions in the serial order (all of row `y - 1`'s before any of row `y`'s, each row in
+/// scan order), so the result is bit-identical to one thread's, for any thread count. Cells
+/// are `AtomicU32`s holding f32 bits, read and written with relaxed loads and stores (plain
+/// moves on x86): the release/acquire of the row progress counters orders them.
+/// Serpentine rows run on one thread: a right-to-left row needs the whole row above first.
 pub(crate) fn diffuse(
     work: &Working,
     search: &NearestSearch,
@@ -140,7 +183,28 @@ pub(crate) fn diffuse(
     strength: f32,
     out: &mut [u16],
 ) {
+    let threads = if serpentine || work.width * work.height < PARALLEL_PIXELS {
+        1
+    } else {
+        rayon::current_num_threads().clamp(1, work.height.max(1))
+    };
+    diffuse_on(work, search, kernel, serpentine, strength, threads, out);
+}
+
+/// [`diffuse`] on exactly `threads` threads (1: the calling thread).
+fn diffuse_on(
+    work: &Working,
+    search: &NearestSearch,
+    kernel: &Kernel,
+    serpentine: bool,
+    strength: f32,
+    threads: usize,
+    out: &mut [u16],
+) {
     let (width, height) = (work.width, work.height);
+    if width == 0 || height == 0 {
+        return;
+    }
     let taps: Vec<(i32, usize, f32)> = kernel
         .taps()
         .iter()
@@ -151,48 +215,191 @@ pub(crate) fn diffuse(
         .map(|t| t.0.unsigned_abs() as usize)
         .max()
         .unwrap_or(0);
-    let ring = taps.iter().map(|t| t.1).max().unwrap_or(0) + 1;
+    let below = taps.iter().map(|t| t.1).max().unwrap_or(0);
+    let ring = threads + below;
     let stride = width + 2 * pad;
-    let mut errors = vec![[0f32; 3]; ring * stride];
-    let colors = search.colors();
-    let mut offsets = vec![0isize; taps.len()];
-    for y in 0..height {
-        let reverse = serpentine && y % 2 == 1;
-        let dir: isize = if reverse { -1 } else { 1 };
-        for (o, &(dx, dy, _)) in offsets.iter_mut().zip(&taps) {
-            *o = (((y + dy) % ring) * stride + pad) as isize + dir * dx as isize;
+    let grid = ErrorRing {
+        cells: (0..ring * stride * 3).map(|_| AtomicU32::new(0)).collect(),
+        progress: (0..height).map(|_| AtomicUsize::new(0)).collect(),
+        ring,
+        stride,
+        pad,
+        lag: 2 * pad,
+        payback: payback_limits(search.colors()),
+    };
+    let mut rows: Vec<Vec<(usize, &mut [u16])>> = (0..threads).map(|_| Vec::new()).collect();
+    for (y, row) in out.chunks_mut(width).enumerate() {
+        rows[y % threads].push((y, row));
+    }
+    let run = |mine: Vec<(usize, &mut [u16])>| {
+        for (y, row) in mine {
+            let reverse = serpentine && y % 2 == 1;
+            diffuse_row(work, search, &taps, &grid, y, reverse, below, row);
         }
-        let here = (y % ring) * stride + pad;
-        let row = y * width;
-        for step in 0..width {
+    };
+    if threads == 1 {
+        run(rows.pop().expect("one thread's rows"));
+    } else {
+        std::thread::scope(|scope| {
+            for mine in rows {
+                scope.spawn(|| run(mine));
+            }
+        });
+    }
+}
+
+/// The error rows shared by the threads of [`diffuse`], and how far each image row has got.
+struct ErrorRing {
+    /// `ring` rows of `stride` cells of 3 f32s (as bits), padded by `pad` on both sides.
+    cells: Vec<AtomicU32>,
+    /// Per image row, the pixels done (in scan order).
+    progress: Vec<AtomicUsize>,
+    ring: usize,
+    stride: usize,
+    pad: usize,
+    /// How far ahead the row above must be.
+    lag: usize,
+    /// Per palette entry, the squared error beyond which it is damped ([`payback_limits`]).
+    payback: Vec<f32>,
+}
+
+impl ErrorRing {
+    /// Index of channel 0 of column `x` (`-pad..width + pad`) of image row `y`.
+    fn at(&self, y: usize, x: isize) -> usize {
+        ((y % self.ring) * self.stride + (x + self.pad as isize) as usize) * 3
+    }
+
+    fn get(&self, i: usize) -> [f32; 3] {
+        [0, 1, 2].map(|c| f32::from_bits(self.cells[i + c].load(Ordering::Relaxed)))
+    }
+
+    fn add(&self, i: usize, e: [f32; 3]) {
+        for (c, e) in e.into_iter().enumerate() {
+            let cell = &self.cells[i + c];
+            cell.store(
+                (f32::from_bits(cell.load(Ordering::Relaxed)) + e).to_bits(),
+                Ordering::Relaxed,
+            );
+        }
+    }
+
+    /// Wait until row `y` has done `n` pixels.
+    fn wait(&self, y: usize, n: usize) {
+        let mut spins = 0u32;
+        while self.progress[y].load(Ordering::Acquire) < n {
+            // The row above is on another thread, which may be descheduled on a busy machine.
+            if spins < 256 {
+                std::hint::spin_loop();
+                spins += 1;
+            } else {
+                std::thread::yield_now();
+            }
+        }
+    }
+}
+
+/// Diffuse image row `y` into `out` (that row of the result).
+#[allow(clippy::too_many_arguments)]
+fn diffuse_row(
+    work: &Working,
+    search: &NearestSearch,
+    taps: &[(i32, usize, f32)],
+    grid: &ErrorRing,
+    y: usize,
+    reverse: bool,
+    below: usize,
+    out: &mut [u16],
+) {
+    let width = work.width;
+    // Row y is the first to write row y + below's slot; its last user, row y + below - ring,
+    // is done (it was this thread's previous row, or the slot is still untouched).
+    let start = grid.at(y + below, -(grid.pad as isize));
+    for cell in &grid.cells[start..start + grid.stride * 3] {
+        cell.store(0, Ordering::Relaxed);
+    }
+    let dir: isize = if reverse { -1 } else { 1 };
+    let offsets: Vec<(usize, f32)> = taps
+        .iter()
+        .map(|&(dx, dy, w)| (grid.at(y + dy, 0) as isize + dir * dx as isize * 3, w))
+        .map(|(o, w)| (o as usize, w))
+        .collect();
+    let here = grid.at(y, 0);
+    let colors = search.colors();
+    let row = y * width;
+    for block in (0..width).step_by(BLOCK) {
+        let end = (block + BLOCK).min(width);
+        if y > 0 {
+            let needed = if reverse {
+                width
+            } else {
+                (end + grid.lag).min(width)
+            };
+            grid.wait(y - 1, needed);
+        }
+        for step in block..end {
             let x = if reverse { width - 1 - step } else { step };
             let i = row + x;
             if !work.is_opaque(i) {
-                out[i] = TRANSPARENT;
+                out[x] = TRANSPARENT;
                 continue;
             }
-            let e = errors[here + x];
+            let e = grid.get(here + 3 * x);
             let p = work.pixels[i];
             let v = [0, 1, 2].map(|c| (p[c] + e[c]).clamp(-OVERSHOOT, 1.0 + OVERSHOOT));
             let k = search.nearest(v);
-            out[i] = k;
+            out[x] = k;
             let c = colors[k as usize];
-            let err = [v[0] - c[0], v[1] - c[1], v[2] - c[2]];
-            for (&o, &(_, _, w)) in offsets.iter().zip(&taps) {
-                let t = &mut errors[(o + x as isize) as usize];
-                t[0] += err[0] * w;
-                t[1] += err[1] * w;
-                t[2] += err[2] * w;
+            let mut err = [v[0] - c[0], v[1] - c[1], v[2] - c[2]];
+            if err[0] * err[0] + err[1] * err[1] + err[2] * err[2] > grid.payback[k as usize] {
+                err = err.map(|e| e * DAMPING);
+            }
+            for &(o, w) in &offsets {
+                grid.add(o + 3 * x, [err[0] * w, err[1] * w, err[2] * w]);
             }
         }
-        // This row's errors are used up; the slot is row y + ring's next.
-        errors[(y % ring) * stride..(y % ring + 1) * stride].fill([0.0; 3]);
+        grid.progress[y].store(end, Ordering::Release);
     }
 }
 
 #[cfg(test)]
 mod tests {
+    use rand::{Rng, SeedableRng, rngs::StdRng};
+
     use super::*;
+    use crate::dither::palette::Palette;
+    use crate::dither::space::{Colorspace, Space};
+
+    #[test]
+    fn the_wavefront_is_bit_identical_to_one_thread() {
+        let mut rng = StdRng::seed_from_u64(9);
+        let (width, height) = (157, 23);
+        let mut img = image::RgbaImage::from_fn(width, height, |x, y| {
+            image::Rgba([(x * 255 / width) as u8, (y * 11) as u8, rng.random(), 255])
+        });
+        for _ in 0..100 {
+            let (x, y) = (rng.random_range(0..width), rng.random_range(0..height));
+            img.get_pixel_mut(x, y).0[3] = 0;
+        }
+        let work = Working::load(&img.into(), Colorspace::Linear, 1);
+        let palette = Palette::new("random", (0..12).map(|_| rng.random()).collect()).unwrap();
+        let search = NearestSearch::new(&palette, Space::default());
+        for (k, name) in ErrorDiffusion::ALL {
+            let kernel = k.kernel();
+            let run = |threads| {
+                let mut out = vec![0u16; (width * height) as usize];
+                diffuse_on(&work, &search, &kernel, false, 0.9, threads, &mut out);
+                out
+            };
+            let serial = run(1);
+            assert!(
+                serial.contains(&TRANSPARENT) && serial.contains(&11),
+                "{name}"
+            );
+            for threads in [2, 3, 5] {
+                assert!(run(threads) == serial, "{name} on {threads} threads");
+            }
+        }
+    }
 
     #[test]
     fn each_kernel_sums_to_its_documented_total() {

@@ -23,6 +23,18 @@ pub enum DitherError {
         /// What is there (empty at the end of a line or file).
         found: String,
     },
+    /// A JSON matrix file is malformed or breaks a rule of the format.
+    #[error("{source_name}:{line}:{column}: {message}")]
+    Json {
+        /// The file.
+        source_name: String,
+        /// 1-based line.
+        line: usize,
+        /// 1-based column where the problem was found.
+        column: usize,
+        /// What was expected and found.
+        message: String,
+    },
     /// A palette or matrix file could not be read.
     #[error("{}: cannot read: {source}", path.display())]
     Read {

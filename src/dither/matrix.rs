@@ -19,10 +19,12 @@
 //! 15 7 13 5
 //! ```
 //!
-//! Threshold matrices tile the image.
+//! Threshold matrices tile the image. A file whose first non-blank character is `{` is read as
+//! the JSON form of the same two kinds ([`super::matrix_json`]).
 
 use super::diffusion::{Kernel, Tap};
 use super::error::{DitherError, tokens};
+use super::matrix_json::{is_json, parse_matrix_json};
 use super::ordered::ThresholdMap;
 
 /// A parsed `--matrix` file.
@@ -50,8 +52,12 @@ struct Line<'a> {
     tokens: Vec<(usize, &'a str)>,
 }
 
-/// Parse the text of a matrix file; errors name `source_name`, the line and the column.
+/// Parse the text of a matrix file, in the text format or (when it starts with `{`) the JSON
+/// form of [`super::matrix_json`]; errors name `source_name`, the line and the column.
 pub fn parse_matrix(source_name: &str, text: &str) -> Result<Matrix, DitherError> {
+    if is_json(text) {
+        return parse_matrix_json(source_name, text);
+    }
     let mut lines = text.lines().enumerate().filter_map(|(n, raw)| {
         let text = raw.split('#').next().unwrap_or("");
         let tokens: Vec<_> = tokens(text).collect();

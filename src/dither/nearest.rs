@@ -34,10 +34,15 @@ pub struct NearestSearch {
     colors: Vec<[f32; 3]>,
     /// Palette colours in the distance space.
     points: Vec<[f32; 3]>,
-    /// Per cell: offset into `candidates` and how many.
-    cells: Vec<(u32, u16)>,
+    /// Per cell, 4 bytes (so the 64³ grid is 1 MiB and stays in cache better): the one
+    /// candidate's index with [`SINGLE`] set, or the offset in `candidates` of the cell's list.
+    cells: Vec<u32>,
+    /// The lists of cells with several candidates, each its length then the indices.
     candidates: Vec<u16>,
 }
+
+/// The flag of a cell whose only candidate is the low bits.
+const SINGLE: u32 = 1 << 31;
 
 fn dist2(a: [f32; 3], b: [f32; 3]) -> f32 {
     (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)
@@ -73,8 +78,14 @@ impl NearestSearch {
         let mut cells = Vec::with_capacity(per_cell.len());
         let mut candidates = Vec::new();
         for list in per_cell {
-            cells.push((candidates.len() as u32, list.len() as u16));
-            candidates.extend(list);
+            if let [only] = list[..] {
+                cells.push(SINGLE | only as u32);
+            } else {
+                // At most 64³ lists of at most 257 entries (32³ of 4097): below SINGLE.
+                cells.push(candidates.len() as u32);
+                candidates.push(list.len() as u16);
+                candidates.extend(list);
+            }
         }
         NearestSearch {
             space,
@@ -98,11 +109,12 @@ impl NearestSearch {
         let v = v.map(|c| c.clamp(0.0, 1.0));
         let grid = self.grid;
         let [i, j, k] = v.map(|c| ((c * grid as f32) as usize).min(grid - 1));
-        let (start, len) = self.cells[(i * grid + j) * grid + k];
-        let list = &self.candidates[start as usize..start as usize + len as usize];
-        if let [only] = list {
-            return *only;
+        let cell = self.cells[(i * grid + j) * grid + k];
+        if cell & SINGLE != 0 {
+            return cell as u16;
         }
+        let start = cell as usize + 1;
+        let list = &self.candidates[start..start + self.candidates[start - 1] as usize];
         let q = self.space.to_distance(v);
         let mut best = (f32::INFINITY, 0);
         for &c in list {
@@ -218,7 +230,7 @@ mod tests {
         for (i, &c) in search.colors().iter().enumerate() {
             assert_eq!(search.nearest(c), i as u16);
         }
-        let single = search.cells.iter().filter(|c| c.1 == 1).count();
+        let single = search.cells.iter().filter(|&&c| c & SINGLE != 0).count();
         assert!(
             single * 2 > search.cells.len(),
             "{single} of {}",

@@ -4,10 +4,9 @@
 //! closest). Also the image's pixels loaded into the working space, with a transparency mask.
 
 use image::DynamicImage;
-use palette::convert::FromColorUnclamped;
-use palette::{LinSrgb, Oklab};
 use rayon::prelude::*;
 
+use super::oklab;
 use crate::color::srgb;
 
 /// Where error diffusion accumulates error and ordered dithering mixes colours.
@@ -51,17 +50,14 @@ impl Space {
     }
 
     /// A working-space colour in the distance space.
+    #[inline]
     pub fn to_distance(&self, w: [f32; 3]) -> [f32; 3] {
         let linear = || match self.colorspace {
             Colorspace::Linear => w,
             Colorspace::Srgb => w.map(srgb::decode),
         };
         match self.distance {
-            Distance::Oklab => {
-                let [r, g, b] = linear();
-                let lab = Oklab::from_color_unclamped(LinSrgb::new(r, g, b));
-                [lab.l, lab.a, lab.b]
-            }
+            Distance::Oklab => oklab::from_linear(linear()),
             Distance::Linear => linear(),
             Distance::Rgb => match self.colorspace {
                 Colorspace::Linear => w.map(|v| srgb::encode(v.max(0.0))),
