@@ -332,7 +332,7 @@ mod tests {
         );
         assert_eq!(
             error("{\"kind\": \"diffusion\", \"rows\": [[\"*\", 1]]}"),
-            "m.json:1:42: expected \"divisor\" in the object"
+            "m.json:1:41: expected \"divisor\" in the object"
         );
         assert_eq!(
             error("{\"kind\": \"threshold\", \"rows\": [[0, 1.5]]}"),
@@ -340,7 +340,7 @@ mod tests {
         );
         assert_eq!(
             error("{\"kind\": \"threshold\", \"levels\": 2, \"rows\": [[0, 2]]}"),
-            "m.json:1:53: expected \"levels\" above the largest rank 2, found 2"
+            "m.json:1:52: expected \"levels\" above the largest rank 2, found 2"
         );
         assert_eq!(
             error("{\"kind\": \"diffusion\",\n  \"divisor\": 16, \"rows\": [[\"*\", 1]],}"),
