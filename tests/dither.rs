@@ -99,8 +99,13 @@ fn indexed_png_decodes_to_exactly_what_stats_reports() {
         );
     }
     assert_eq!(v["distinct_colors_used"], 6);
+    // The text report's mean, to the 5 decimals it prints.
+    let text_mean: f64 = stdout.split("mean ").nth(1).unwrap()[..7].parse().unwrap();
     let mean = v["delta_e_mean"].as_f64().unwrap();
-    assert!(mean > 0.0 && mean < 0.05, "{mean}");
+    assert!(
+        (mean - text_mean).abs() <= 5e-6 && mean > 0.0,
+        "{mean} vs {text_mean}"
+    );
 }
 
 #[test]

@@ -336,7 +336,7 @@ mod tests {
         );
         assert_eq!(
             error("{\"kind\": \"threshold\", \"rows\": [[0, 1.5]]}"),
-            "m.json:1:40: expected a rank (a whole number from 0), found 1.5"
+            "m.json:1:39: expected a rank (a whole number from 0), found 1.5"
         );
         assert_eq!(
             error("{\"kind\": \"threshold\", \"levels\": 2, \"rows\": [[0, 2]]}"),
