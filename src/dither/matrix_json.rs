@@ -344,7 +344,7 @@ mod tests {
         );
         assert_eq!(
             error("{\"kind\": \"diffusion\",\n  \"divisor\": 16, \"rows\": [[\"*\", 1]],}"),
-            "m.json:2:38: trailing comma"
+            "m.json:2:37: trailing comma"
         );
     }
 }
