@@ -208,7 +208,11 @@ const BLOCK: usize = 512;
 /// evicts its own rows (measured: 1.4x slower).
 fn staggered(samples: usize) -> usize {
     let slot = samples + 32;
-    if (2 * slot) % 4096 == 0 { slot + 32 } else { slot }
+    if (2 * slot).is_multiple_of(4096) {
+        slot + 32
+    } else {
+        slot
+    }
 }
 
 /// The taps of output row `o` of the vertical table `y`, over the rows in `ring`.
