@@ -212,6 +212,7 @@ mod tests {
     use super::super::super::edge::Edge;
     use super::super::super::filter::Filter;
     use super::super::super::weights::AxisWeights;
+    use super::super::table::SHAPES;
     use super::*;
 
     /// Seeded samples over the whole working range, ringing included.
@@ -274,14 +275,7 @@ mod tests {
             Filter::Lanczos3,
             Filter::Lanczos4,
         ] {
-            for (src, dst) in [
-                (4096, 1024),
-                (1024, 4096),
-                (7, 3),
-                (3, 7),
-                (1000, 1),
-                (1, 9),
-            ] {
+            for (src, dst) in SHAPES {
                 let axis = FixedAxis::new(&AxisWeights::new(filter, Edge::Clamp, src, dst));
                 let h = Horizontal::<C>::new(axis);
                 let mut row = samples(src * C, src as u64);

@@ -156,6 +156,19 @@ impl Codec8 {
     }
 }
 
+/// Table shapes the tests cover: shrinking and enlarging 4x, odd small ratios, and extremes
+/// (the fixed-point path refuses the 10000:1 table, but its weights are still exact).
+#[cfg(test)]
+pub(super) const SHAPES: [(usize, usize); 7] = [
+    (4096, 1024),
+    (1024, 4096),
+    (7, 3),
+    (3, 7),
+    (1000, 1),
+    (10000, 1),
+    (1, 9),
+];
+
 #[cfg(test)]
 mod tests {
     use super::super::super::edge::Edge;
@@ -172,14 +185,7 @@ mod tests {
             Filter::Lanczos3,
             Filter::Lanczos4,
         ] {
-            for (src, dst) in [
-                (4096, 1024),
-                (1024, 4096),
-                (7, 3),
-                (3, 7),
-                (10000, 1),
-                (1, 5),
-            ] {
+            for (src, dst) in SHAPES {
                 let table = AxisWeights::new(filter, Edge::Reflect, src, dst);
                 let fixed = FixedAxis::new(&table);
                 for (o, taps) in table.iter().enumerate() {
