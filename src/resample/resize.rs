@@ -52,9 +52,9 @@ pub struct ResizeOptions {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Precision {
     /// 14-bit fixed point (`i16` samples and weights, `i32` sums): several times faster, within
-    /// one level of [`Precision::Float`] (the default). Images with alpha or more than 8 bits,
-    /// and kernels wider than 64 taps (shrinking more than about 10x), use f32 whatever this
-    /// says.
+    /// one level of [`Precision::Float`] (the default). Shrinking only: enlargements, images
+    /// with alpha or more than 8 bits, and kernels wider than 64 taps (shrinking more than
+    /// about 10x) use f32 whatever this says.
     #[default]
     Fixed,
     /// f32 samples and weights with exact rounding, as for every other layout.

@@ -350,7 +350,7 @@ fn fixed_point_stays_within_one_level_of_f32() {
         for colorspace in [Colorspace::Linear, Colorspace::Srgb] {
             for edge in [Edge::Clamp, Edge::Reflect, Edge::Wrap] {
                 for filter in [Filter::Lanczos3, Filter::CatmullRom, Filter::Box] {
-                    // Shrinking 4x, enlarging 2x, mixed axes, one axis only.
+                    // Shrinking 4x, enlarging 2x (f32 both ways), mixed axes, one axis only.
                     for (w, h) in [(51, 43), (406, 342), (60, 400), (203, 50), (77, 171)] {
                         let at = |precision| {
                             let o = ResizeOptions {
@@ -392,6 +392,7 @@ fn fixed_point_is_used_only_where_it_is_within_a_level() {
     )));
     assert!(fixed::suits(&Passes::Vertical(axis(1000, 100))));
     assert!(!fixed::suits(&Passes::Horizontal(axis(10000, 1))));
+    assert!(!fixed::suits(&Passes::Horizontal(axis(100, 101))));
     assert!(!fixed::suits(&Passes::Both(
         axis(100, 100),
         axis(2000, 100),

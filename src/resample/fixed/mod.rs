@@ -31,9 +31,15 @@ use table::{Codec8, FixedAxis};
 /// shrink has 60001 taps per output) go through f32.
 const MAX_TAPS: usize = 64;
 
-/// Whether `passes` suit the fixed-point path (see [`MAX_TAPS`]).
+/// Whether `passes` suit the fixed-point path: no axis enlarges, and no kernel is wider than
+/// [`MAX_TAPS`]. Enlarging spends its time storing the many output samples, which this path
+/// encodes through a table one at a time: measured on 1024² → 4096² RGB8 Lanczos 3 (whole
+/// command, one thread), it was no faster than f32 (0.25–0.35 s against 0.22–0.33 s), while
+/// shrinking 4096² → 1024² took 0.13–0.15 s against 0.17–0.18 s.
 pub(crate) fn suits(passes: &Passes) -> bool {
-    let narrow = |t: &AxisWeights| t.iter().all(|taps| taps.weights.len() <= MAX_TAPS);
+    let narrow = |t: &AxisWeights| {
+        t.dst_len() <= t.src_len() && t.iter().all(|taps| taps.weights.len() <= MAX_TAPS)
+    };
     match passes {
         Passes::Horizontal(x) | Passes::Vertical(x) => narrow(x),
         Passes::Both(x, y, _) => narrow(x) && narrow(y),
@@ -205,7 +211,7 @@ const BLOCK: usize = 512;
 /// The length of a ring slot holding rows of `samples`: a little longer, so that slots do not
 /// start a multiple of 4 KiB apart. At such strides (a 4096-pixel RGB row is 24 KiB) the same
 /// columns of every row fall in one L1 cache set, and a vertical pass reading 25 of them
-/// evicts its own rows (measured: 1.4x slower).
+/// evicts its own rows.
 fn staggered(samples: usize) -> usize {
     let slot = samples + 32;
     if (2 * slot).is_multiple_of(4096) {
