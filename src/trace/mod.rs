@@ -24,5 +24,6 @@ pub mod sampling;
 pub mod scene;
 pub mod spawn;
 pub mod stats;
+pub mod throughput;
 pub mod tiling;
 pub mod tradeoff;

@@ -1,0 +1,188 @@
+//! Closest-hit throughput on a fixed batch of rays, and the batch itself as files, so a peer
+//! (Embree through `benches/peers/trace.py`) casts exactly the rays we cast: `toolkit bench
+//! trace`.
+//!
+//! The rays are the scene camera's coherent primary rays through the pixel centres, rounded to
+//! f32 (what Embree takes); we cast the same f32 values, converted exactly to the BVH's type.
+
+use glam::DVec3;
+use rayon::prelude::*;
+
+use super::bvh::{Bvh, TraversalCounts};
+use super::generate::Mesh;
+use super::geom::ray::TraceRay;
+use super::real::{Real, Vector};
+use super::scene::{CameraSpec, FilmSize, Light, Material, Rgb, Scene};
+use crate::project::{Camera, CameraError};
+
+/// One ray: origin x, y, z then unit direction x, y, z.
+pub type RayF32 = [f32; 6];
+
+/// Rays handed to one rayon task: large enough to amortise scheduling, small enough to balance
+/// two threads over a frame whose hits cluster in the middle.
+const CHUNK: usize = 4096;
+
+/// The primary ray through the centre of every pixel of `scene`'s film, row by row from the top.
+pub fn primary_rays(scene: &Scene) -> Result<Vec<RayF32>, CameraError> {
+    let (w, h) = (scene.film.width, scene.film.height);
+    let c = &scene.camera;
+    let camera = Camera::course(c.eye, c.view_dir, c.up, c.half_angle_deg, w, h)?;
+    let mut rays = Vec::with_capacity(w as usize * h as usize);
+    for y in 0..h {
+        for x in 0..w {
+            let r = camera.ray(f64::from(x) + 0.5, f64::from(y) + 0.5);
+            let (o, d) = (r.origin.as_vec3(), r.dir.as_vec3());
+            rays.push([o.x, o.y, o.z, d.x, d.y, d.z]);
+        }
+    }
+    Ok(rays)
+}
+
+/// What casting a batch found: enough to check that two tracers agree on the same rays.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct CastSummary {
+    /// Rays that hit something.
+    pub hits: u64,
+    /// Sum of the hit distances (f64), for comparing mean distances between tracers.
+    pub t_sum: f64,
+    /// BVH work.
+    pub counts: TraversalCounts,
+}
+
+/// Closest hit of every ray in `rays` against `bvh`, on the current rayon pool.
+pub fn cast<R: Real>(bvh: &Bvh<R>, rays: &[RayF32]) -> CastSummary {
+    rays.par_chunks(CHUNK)
+        .map(|chunk| {
+            let mut s = CastSummary::default();
+            for r in chunk {
+                let v = |a: f32, b: f32, c: f32| {
+                    R::V::from_dvec3(DVec3::new(f64::from(a), f64::from(b), f64::from(c)))
+                };
+                let ray = TraceRay::new(v(r[0], r[1], r[2]), v(r[3], r[4], r[5]));
+                if let Some((_, hit)) = bvh.closest(&ray, R::INFINITY, &mut s.counts) {
+                    s.hits += 1;
+                    s.t_sum += hit.t.to_f64();
+                }
+            }
+            s
+        })
+        .reduce(CastSummary::default, |mut a, b| {
+            a.hits += b.hits;
+            a.t_sum += b.t_sum;
+            a.counts += b.counts;
+            a
+        })
+}
+
+/// A unit icosphere of 20·4ⁿ triangles (n = 8: 1 310 720) at the origin, seen from 3 units away
+/// with a 15° half-angle, so it covers about two thirds of a 16:9 frame; white diffuse under one
+/// directional light, as the course's dragon is lit.
+pub fn icosphere_scene(subdivisions: u32, film: FilmSize) -> Scene {
+    let mut scene = Scene {
+        film,
+        camera: CameraSpec {
+            eye: DVec3::new(0.0, 0.0, 3.0),
+            view_dir: DVec3::new(0.0, 0.0, -1.0),
+            up: DVec3::Y,
+            half_angle_deg: 15.0,
+        },
+        background: Rgb::new(0.125, 0.5, 1.0),
+        ambient: Rgb::splat(0.2),
+        ..Scene::default()
+    };
+    let m = scene.add_material(Material {
+        ambient: Rgb::splat(0.2),
+        diffuse: Rgb::splat(0.8),
+        specular: Rgb::splat(0.0),
+        ..Material::default()
+    });
+    Mesh::icosphere(subdivisions).add_to(&mut scene, DVec3::ZERO, 1.0, m);
+    scene.lights.push(Light::Directional {
+        color: Rgb::splat(0.8),
+        direction: DVec3::new(1.0, -1.0, -1.0),
+    });
+    scene
+}
+
+/// A NumPy `.npy` file (format 1.0, little-endian) holding `data` with `shape` (C order):
+/// `dtype` is `"<f4"` or `"<i4"`, and `data` its little-endian bytes.
+pub fn npy(dtype: &str, shape: &[usize], data: &[u8]) -> Vec<u8> {
+    let dims: Vec<String> = shape.iter().map(usize::to_string).collect();
+    let shape = match dims.len() {
+        1 => format!("({},)", dims[0]),
+        _ => format!("({})", dims.join(", ")),
+    };
+    let mut header = format!("{{'descr': '{dtype}', 'fortran_order': False, 'shape': {shape}, }}");
+    // Magic (6) + version (2) + length (2) + header + '\n' is a multiple of 64.
+    while (10 + header.len() + 1) % 64 != 0 {
+        header.push(' ');
+    }
+    header.push('\n');
+    let mut out = Vec::with_capacity(10 + header.len() + data.len());
+    out.extend_from_slice(b"\x93NUMPY\x01\x00");
+    out.extend_from_slice(&(header.len() as u16).to_le_bytes());
+    out.extend_from_slice(header.as_bytes());
+    out.extend_from_slice(data);
+    out
+}
+
+/// Little-endian bytes of f32 values.
+pub fn f32_bytes(values: impl IntoIterator<Item = f32>) -> Vec<u8> {
+    values.into_iter().flat_map(f32::to_le_bytes).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn film(width: u32, height: u32) -> FilmSize {
+        FilmSize { width, height }
+    }
+
+    #[test]
+    fn primary_rays_are_unit_and_row_major() {
+        let scene = icosphere_scene(1, film(16, 9));
+        let rays = primary_rays(&scene).unwrap();
+        assert_eq!(rays.len(), 144);
+        for r in &rays {
+            assert_eq!(&r[..3], &[0.0, 0.0, 3.0]);
+            let len = (r[3] * r[3] + r[4] * r[4] + r[5] * r[5]).sqrt();
+            assert!((len - 1.0).abs() < 1e-6, "{len}");
+        }
+        // Centre pixels look straight ahead; the top row looks up, the bottom row down.
+        assert!(rays[0][4] > 0.0 && rays[143][4] < 0.0);
+        assert!(rays[4 * 16 + 8][5] < -0.99);
+    }
+
+    #[test]
+    fn cast_finds_the_sphere_at_distance_two() {
+        let scene = icosphere_scene(4, film(64, 36));
+        let rays = primary_rays(&scene).unwrap();
+        let bvh = Bvh::<f32>::build(&scene);
+        let s = cast(&bvh, &rays);
+        // The silhouette's half-angle is asin(1/3); the frame's is 15° vertically, so every row
+        // hits in the middle column and the sphere covers 60-80 % of the frame.
+        let share = s.hits as f64 / rays.len() as f64;
+        assert!((0.6..0.8).contains(&share), "{share}");
+        let mean_t = s.t_sum / s.hits as f64;
+        assert!((2.0..2.25).contains(&mean_t), "{mean_t}");
+        // The same in f64 over the same f32 rays: the same hits to within edge rays.
+        let s64 = cast(&Bvh::<f64>::build(&scene), &rays);
+        assert!(s64.hits.abs_diff(s.hits) <= 2, "{} {}", s64.hits, s.hits);
+    }
+
+    #[test]
+    fn npy_header_is_aligned_and_describes_the_data() {
+        let bytes = npy("<f4", &[2, 6], &f32_bytes([1.5f32; 12]));
+        assert_eq!(&bytes[..8], b"\x93NUMPY\x01\x00");
+        let len = u16::from_le_bytes([bytes[8], bytes[9]]) as usize;
+        assert_eq!((10 + len) % 64, 0);
+        let header = std::str::from_utf8(&bytes[10..10 + len]).unwrap();
+        assert!(header.contains("'shape': (2, 6)"), "{header}");
+        assert!(header.ends_with('\n'));
+        assert_eq!(bytes.len(), 10 + len + 48);
+        assert_eq!(&bytes[10 + len..10 + len + 4], &1.5f32.to_le_bytes());
+        let one = npy("<i4", &[3], &[0; 12]);
+        assert!(std::str::from_utf8(&one[10..74]).unwrap().contains("(3,)"));
+    }
+}
