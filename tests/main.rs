@@ -1,6 +1,7 @@
 //! The project's own integration tests: one binary, one module per area. Nothing here reads
 //! ../shared (those checks are the `shared_corpus` target).
 
+mod bench_trace;
 mod compare;
 mod convolve;
 mod dither;

@@ -15,6 +15,8 @@ use toolkit::resample::{Colorspace, Filter, RotateOptions, rotate};
 
 use super::common::{InputOptions, print_json};
 
+mod trace;
+
 /// Arguments of `toolkit bench`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -28,6 +30,9 @@ enum Job {
     YuvInvert(InvertArgs),
     /// Time `rotate` on an image held in memory; print median ms and output Mpixel/s.
     Rotate(RotateArgs),
+    /// Closest-hit rays/s of a scene's primary rays (1920x1080) at 1 and 2 threads, BVH build
+    /// time and bytes per triangle; --shade the shaded render's samples/s.
+    Trace(trace::TraceArgs),
 }
 
 /// Arguments of `toolkit bench rotate`.
@@ -190,6 +195,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     match args.job {
         Job::YuvInvert(args) => run_invert(args),
         Job::Rotate(args) => run_rotate(args),
+        Job::Trace(args) => trace::run(args),
     }
 }
 
