@@ -1,16 +1,16 @@
-//! `resize`'s fixed-point path for 8-bit grey and RGB images (no alpha to premultiply): samples
+//! `resize`'s fixed-point path for shrinking 8-bit grey and RGB images (no alpha): samples
 //! as `i16` with 14 fraction bits, weights as `i16` summing to exactly `2^14`, sums in `i32`.
 //!
 //! Why a second path: the f32 one spends its time converting and spreading floats (a 4096² →
 //! 1024² shrink is 2.3x slower than `fast_image_resize`'s 16-bit fixed point). Here a pair of
 //! taps of 16 channels is one `vpdpwssd`, decoding is two byte permutes per 64 levels, and the
-//! rows stay half the size. The error this costs is measured (`toolkit tradeoff precision`
-//! for resize, and tests): the outputs differ from the f32 path's by at most one level.
+//! rows stay half the size. The error this costs is measured (the `lanczos3/float` row of
+//! `toolkit tradeoff resize`, and tests): outputs differ from the f32 path's by at most a level.
 //!
 //! The data path is the float one's (`pipeline.rs`): tasks of consecutive output rows, rows
 //! streaming through a [`Ring`], one order of passes chosen by an estimate of its cost. The
 //! estimate differs: a vertical tap here costs a tenth of a horizontal one (the horizontal
-//! pass reduces each output's register to its channels), so shrinking filters the rows first.
+//! pass reduces each output's register to its channels), so shrinking filters columns first.
 
 mod avx512;
 mod kernel;
