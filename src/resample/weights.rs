@@ -256,20 +256,26 @@ pub fn unit_sum(raw: &[f64]) -> Option<Vec<f32>> {
         if q.iter().map(|v| v.abs()).sum::<i64>() + residue > 1 << 24 {
             return None;
         }
-        let remainder = |k: usize| exact[k] - q[k] as f64;
-        let mut order: Vec<usize> = (0..q.len()).collect();
-        let top = (residue.max(0) as usize).min(order.len());
-        if top > 0 && top < order.len() {
-            // The `top` largest remainders, ties to the lower index: deterministic.
-            order.select_nth_unstable_by(top - 1, |&a, &b| {
-                remainder(b).total_cmp(&remainder(a)).then(a.cmp(&b))
-            });
-        }
-        for &k in &order[..top] {
-            q[k] += 1;
-        }
+        give_residue(&exact, &mut q, residue);
         Some(q.iter().map(|&v| v as f32 / units as f32).collect())
     })
+}
+
+/// Adds one to `q[k]` (the floors of `exact`) for the `residue` largest remainders
+/// `exact[k] − q[k]`, ties to the lower index: deterministic. Shared by [`unit_sum`] and the
+/// fixed-point tables, which round to integers the same way at a coarser grid.
+pub(crate) fn give_residue(exact: &[f64], q: &mut [i64], residue: i64) {
+    let remainder = |k: usize| exact[k] - q[k] as f64;
+    let mut order: Vec<usize> = (0..q.len()).collect();
+    let top = (residue.max(0) as usize).min(order.len());
+    if top > 0 && top < order.len() {
+        order.select_nth_unstable_by(top - 1, |&a, &b| {
+            remainder(b).total_cmp(&remainder(a)).then(a.cmp(&b))
+        });
+    }
+    for &k in &order[..top] {
+        q[k] += 1;
+    }
 }
 
 #[cfg(test)]

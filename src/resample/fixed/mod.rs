@@ -55,9 +55,8 @@ pub(crate) fn run<const C: usize>(
     src_w: usize,
     out: &mut [u8],
 ) {
-    let codec = Codec8::new(colorspace);
     let job = Job::<C> {
-        codec: &codec,
+        codec: Codec8::get(colorspace),
         src,
         src_w,
     };

@@ -13,8 +13,10 @@
 //! nearest sRGB level of `v / 2^14` computed in f64 from `palette`'s curve, so every level comes
 //! back unchanged after decoding (tested for all 256).
 
+use std::sync::OnceLock;
+
 use super::super::transfer::Colorspace;
-use super::super::weights::{AxisWeights, Taps};
+use super::super::weights::{AxisWeights, Taps, give_residue};
 use crate::color::srgb;
 
 /// Fraction bits of the weights: the weights of an output sum to `ONE`.
@@ -78,16 +80,9 @@ fn quantize(taps: Taps<'_>) -> Vec<i16> {
         .iter()
         .map(|&w| f64::from(w) * f64::from(ONE))
         .collect();
-    let mut q: Vec<i32> = exact.iter().map(|x| x.floor() as i32).collect();
-    let residue = (ONE - q.iter().sum::<i32>()).max(0) as usize;
-    let mut order: Vec<usize> = (0..q.len()).collect();
-    order.sort_by(|&a, &b| {
-        let (ra, rb) = (exact[a] - f64::from(q[a]), exact[b] - f64::from(q[b]));
-        rb.total_cmp(&ra).then(a.cmp(&b))
-    });
-    for &k in order.iter().take(residue) {
-        q[k] += 1;
-    }
+    let mut q: Vec<i64> = exact.iter().map(|x| x.floor() as i64).collect();
+    let residue = i64::from(ONE) - q.iter().sum::<i64>();
+    give_residue(&exact, &mut q, residue);
     q.iter()
         .map(|&v| i16::try_from(v).expect("a weight of at most 1 fits 14 fraction bits"))
         .collect()
@@ -129,8 +124,19 @@ pub(crate) struct Codec8 {
 const ENCODE_MAX: i16 = ONE as i16;
 
 impl Codec8 {
+    /// The tables for `colorspace`, built on first use (the linear encoding table is 16385
+    /// conversions in f64) and shared by every resize after.
+    pub(crate) fn get(colorspace: Colorspace) -> &'static Codec8 {
+        static SRGB: OnceLock<Codec8> = OnceLock::new();
+        static LINEAR: OnceLock<Codec8> = OnceLock::new();
+        match colorspace {
+            Colorspace::Srgb => SRGB.get_or_init(|| Codec8::new(colorspace)),
+            Colorspace::Linear => LINEAR.get_or_init(|| Codec8::new(colorspace)),
+        }
+    }
+
     /// The tables for `colorspace`.
-    pub(crate) fn new(colorspace: Colorspace) -> Codec8 {
+    fn new(colorspace: Colorspace) -> Codec8 {
         let top = usize::from(ENCODE_MAX.unsigned_abs());
         match colorspace {
             Colorspace::Srgb => Codec8 {
