@@ -65,6 +65,21 @@ impl Space {
             },
         }
     }
+
+    /// An affine stand-in for [`Space::to_distance`] over the working-space box `lo..=hi`, with
+    /// a bound on its distance from the real map there (before rounding; see
+    /// [`oklab::tangent`]), where one is known: the default Oklab of linear light, and the two
+    /// spaces where the map is the identity. `None` elsewhere (the callers then convert).
+    pub fn tangent(&self, lo: [f32; 3], hi: [f32; 3]) -> Option<([[f32; 4]; 3], f32)> {
+        match (self.colorspace, self.distance) {
+            (Colorspace::Linear, Distance::Oklab) => oklab::tangent(lo, hi),
+            (Colorspace::Linear, Distance::Linear) | (Colorspace::Srgb, Distance::Rgb) => Some((
+                std::array::from_fn(|i| std::array::from_fn(|j| f32::from(i == j))),
+                0.0,
+            )),
+            _ => None,
+        }
+    }
 }
 
 /// An image loaded for dithering: working-space colour per pixel, and which pixels are opaque
