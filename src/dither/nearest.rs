@@ -2,7 +2,7 @@
 //! colours, to bound the build time) over the working-space cube lists, for each cell, the
 //! only palette colours that can be nearest to any point in it, so most queries are one table
 //! read and the rest rank two or three colours instead of 256, mostly without converting the
-//! query to the distance space ([`SharedCell`]).
+//! query exactly to the distance space.
 //!
 //! The cells are not equal: in linear light, where Oklab is most sensitive in the darks, the
 //! cell edges follow a cube law ([`Axis`]), so that a cell spans about the same Oklab distance
@@ -17,6 +17,19 @@
 //! corner deviation, with a 1.5× margin for the mixing matrix and the curvature between
 //! corners. Corners are converted once for the whole grid, shared by the cells around them.
 //! The tests check the grid against the linear scan on a million random colours per space.
+//!
+//! # Ranking without converting
+//!
+//! An exact conversion to Oklab costs three cube roots, most of a query's time.
+//! [`Space::to_distance_bounded`] converts by chords of the cube root instead, off by at most
+//! `E` (known per query). For that position `L` and the true `f = L + ε`, `|f − pᵢ|² − |f −
+//! pⱼ|² = |L − pᵢ|² − |L − pⱼ|² + 2ε·(pⱼ − pᵢ)`, so the cheap ranking of two colours is the
+//! exact one whenever its difference exceeds `2·E·|pᵢ − pⱼ|`. A query whose best and
+//! second-best cheap distances differ by more than that for the cell's farthest pair (plus
+//! slack for rounding) is answered; the rest, queries within about 10⁻⁴ of a boundary,
+//! convert exactly.
+
+use std::collections::HashMap;
 
 use rayon::prelude::*;
 
@@ -44,16 +57,18 @@ pub struct NearestSearch {
     /// Palette colours in the distance space.
     points: Vec<[f32; 3]>,
     /// Per cell, 4 bytes (so the 64³ grid is 1 MiB and stays in cache better): the one
-    /// candidate's index with [`SINGLE`] set, or the index in `shared` of the cell's entry.
+    /// candidate's index with [`SINGLE`] set, or the offset in `candidates` of the cell's list.
     cells: Vec<u32>,
-    /// The cells with several candidates.
-    shared: Vec<SharedCell>,
-    /// Their candidate lists, one after another.
+    /// The distinct candidate lists of the cells with several, each as its length, the
+    /// distance of its farthest pair of colours (×[`FAR_SCALE`], rounded up), then the indices.
+    /// Cells share lists: a 16-colour palette has a few hundred, which stay in cache.
     candidates: Vec<u16>,
 }
 
-/// Entries of [`Axis`]'s lookup table: one per 1/4096 of a channel's range.
-const AXIS_STEPS: usize = 4096;
+/// Entries of [`Axis`]'s lookup table, as a power of 2: one per 1/4096 of a channel's range.
+const AXIS_BITS: u32 = 12;
+/// Entries of [`Axis`]'s lookup table.
+const AXIS_STEPS: usize = 1 << AXIS_BITS;
 
 /// The partition of one channel's range `0..=1` into the grid's cells: edges on multiples of
 /// `1/AXIS_STEPS`, so a 4 KiB table gives any value's cell exactly.
@@ -94,9 +109,17 @@ impl Axis {
     }
 
     /// The cell of `c` in `0..=1`.
+    ///
+    /// `1 + c` lies in `[1, 2)`, where an f32's 23 mantissa bits are `c·2²³`: the top 12 are
+    /// `⌊c·4096⌋`, with no float-to-integer conversion (whose saturating form costs a dozen
+    /// instructions per channel). The addition rounds `c` to 2⁻²³, which can move a value
+    /// within 2⁻²⁴ of an edge into the next cell; the cells' candidate lists keep a 1.5x
+    /// margin on far more than that.
     #[inline]
     fn of(&self, c: f32) -> usize {
-        self.cell[((c * AXIS_STEPS as f32) as usize).min(AXIS_STEPS - 1)] as usize
+        const TOP: f32 = 1.0 - 1e-7;
+        let bits = (1.0 + c.clamp(0.0, TOP)).to_bits();
+        self.cell[(bits >> (23 - AXIS_BITS)) as usize & (AXIS_STEPS - 1)] as usize
     }
 
     /// The low and high edges of cells `at` (one per channel).
@@ -114,29 +137,8 @@ const POSITION_SLACK: f32 = 1e-5;
 /// Slack for rounding on a difference of two squared distances (each below 3, in f32).
 const SQUARED_SLACK: f32 = 1e-6;
 
-/// A cell where several colours can be nearest, with what it takes to choose among them
-/// without converting the query to the distance space.
-///
-/// Converting costs three cube roots, most of a query's time. Over one small cell, the map to
-/// the distance space is nearly affine: `tangent` stands in for it, off by at most `E`. For a
-/// stand-in position `L` and the true `f = L + ε`, `|f − pᵢ|² − |f − pⱼ|² = |L − pᵢ|² − |L −
-/// pⱼ|² + 2ε·(pⱼ − pᵢ)`, so the stand-in's ranking of two colours is the true one whenever its
-/// difference exceeds `2·E·|pᵢ − pⱼ|`. `margin` is that bound for the cell's farthest pair,
-/// plus rounding slack: a query whose best and second-best stand-in distances are further
-/// apart gets the exact answer; the rest (queries very near a boundary, and cells without a
-/// stand-in) convert.
-#[derive(Debug, Clone, Copy)]
-struct SharedCell {
-    /// Rows `[a, b, c, t]` of the affine stand-in.
-    tangent: [[f32; 4]; 3],
-    /// The difference of squared stand-in distances above which the ranking is exact;
-    /// infinite where the cell has no stand-in.
-    margin: f32,
-    /// Where the cell's candidates start in `candidates`.
-    start: u32,
-    /// How many there are.
-    len: u32,
-}
+/// Scale of the farthest-pair distance stored in a candidate list's header (rounded up).
+const FAR_SCALE: f32 = 4096.0;
 
 fn dist2(a: [f32; 3], b: [f32; 3]) -> f32 {
     (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)
@@ -169,33 +171,37 @@ impl NearestSearch {
                 space.to_distance(at.map(|c| axis.edges[c]))
             })
             .collect();
-        let per_cell: Vec<(Vec<u16>, Option<SharedCell>)> = (0..grid * grid * grid)
+        let per_cell: Vec<Vec<u16>> = (0..grid * grid * grid)
             .into_par_iter()
             .map(|cell| {
                 let at = [cell / (grid * grid), cell / grid % grid, cell % grid];
                 let (lo, hi) = axis.bounds(at);
-                let list = cell_candidates(at, grid, lo, hi, space, &corners, &points);
-                let shared = (list.len() > 1).then(|| shared_cell(lo, hi, space, &list, &points));
-                (list, shared)
+                cell_candidates(at, grid, lo, hi, space, &corners, &points)
             })
             .collect();
         let mut cells = Vec::with_capacity(per_cell.len());
-        let mut shared = Vec::new();
         let mut candidates = Vec::new();
-        for (list, entry) in per_cell {
-            match entry {
-                None => cells.push(SINGLE | list[0] as u32),
-                Some(entry) => {
-                    // At most 64³ entries: below SINGLE.
-                    cells.push(shared.len() as u32);
-                    shared.push(SharedCell {
-                        start: candidates.len() as u32,
-                        len: list.len() as u32,
-                        ..entry
-                    });
-                    candidates.extend(list);
-                }
+        let mut lists: HashMap<Vec<u16>, u32> = HashMap::new();
+        for list in per_cell {
+            if let [only] = list[..] {
+                cells.push(SINGLE | only as u32);
+                continue;
             }
+            let at = *lists.entry(list).or_insert_with_key(|list| {
+                let far = list
+                    .iter()
+                    .flat_map(|&a| list.iter().map(move |&b| (a, b)))
+                    .map(|(a, b)| dist2(points[a as usize], points[b as usize]))
+                    .fold(0.0, f32::max)
+                    .sqrt();
+                // At most 64³ lists of at most 258 entries (32³ of 4098): below SINGLE.
+                let at = candidates.len() as u32;
+                candidates.push(list.len() as u16);
+                candidates.push((far * FAR_SCALE).ceil().min(u16::MAX as f32) as u16);
+                candidates.extend(list);
+                at
+            });
+            cells.push(at);
         }
         NearestSearch {
             space,
@@ -204,7 +210,6 @@ impl NearestSearch {
             colors,
             points,
             cells,
-            shared,
             candidates,
         }
     }
@@ -216,29 +221,43 @@ impl NearestSearch {
 
     /// Index of the palette colour nearest to working-space colour `v` (clamped to the unit
     /// cube); ties go to the lowest index.
-    #[inline]
+    #[inline(always)]
     pub fn nearest(&self, v: [f32; 3]) -> u16 {
         let v = v.map(|c| c.clamp(0.0, 1.0));
         let cell = self.cell_of(v);
         if cell & SINGLE != 0 {
             return cell as u16;
         }
-        let shared = &self.shared[cell as usize];
-        let list = &self.candidates[shared.start as usize..][..shared.len as usize];
-        let t = shared.tangent;
-        let near = t.map(|r| r[0] * v[0] + r[1] * v[1] + r[2] * v[2] + r[3]);
-        let (mut best, mut best_d, mut second_d) = (0, f32::INFINITY, f32::INFINITY);
-        for &c in list {
-            let d = dist2(near, self.points[c as usize]);
-            if d < best_d {
-                (best, best_d, second_d) = (c, d, best_d);
-            } else if d < second_d {
-                second_d = d;
+        self.nearest_of_several(v, cell)
+    }
+
+    /// [`NearestSearch::nearest`] in a cell with several candidates, out of line so the
+    /// one-candidate case inlines into the dithering loops.
+    #[inline(never)]
+    fn nearest_of_several(&self, v: [f32; 3], cell: u32) -> u16 {
+        let (list, far) = self.list(cell);
+        if let Some((near, bound)) = self.space.to_distance_bounded(v) {
+            let (mut best, mut best_d, mut second_d) = (0, f32::INFINITY, f32::INFINITY);
+            for &c in list {
+                let d = dist2(near, self.points[c as usize]);
+                if d < best_d {
+                    (best, best_d, second_d) = (c, d, best_d);
+                } else if d < second_d {
+                    second_d = d;
+                }
+            }
+            // The ranking is the exact one (module docs, "Ranking without converting").
+            if second_d - best_d > 2.0 * (bound + POSITION_SLACK) * far + SQUARED_SLACK {
+                return best;
             }
         }
-        if second_d - best_d > shared.margin {
-            return best;
-        }
+        self.nearest_converted(v, list)
+    }
+
+    /// The nearest of `list` to `v`, converting `v` exactly: the rare slow path.
+    #[cold]
+    #[inline(never)]
+    fn nearest_converted(&self, v: [f32; 3], list: &[u16]) -> u16 {
         let q = self.space.to_distance(v);
         let mut best = (f32::INFINITY, 0);
         for &c in list {
@@ -250,15 +269,20 @@ impl NearestSearch {
         best.1
     }
 
-    /// The grid cell entry of `v`, in the unit cube.
+    /// The candidates of a cell with several, and the distance of their farthest pair.
     #[inline]
-    fn cell_of(&self, v: [f32; 3]) -> u32 {
-        let [i, j, k] = v.map(|c| self.axis.of(c));
-        self.cells[(i * self.grid + j) * self.grid + k]
+    fn list(&self, cell: u32) -> (&[u16], f32) {
+        let at = cell as usize;
+        let (len, far) = (self.candidates[at] as usize, self.candidates[at + 1]);
+        (
+            &self.candidates[at + 2..at + 2 + len],
+            far as f32 / FAR_SCALE,
+        )
     }
 
-    /// Whether [`NearestSearch::nearest`] answers `v` without converting it (a cell with one
-    /// candidate, or a clear decision by the stand-in): the tests' measure of the fast path.
+    /// Whether [`NearestSearch::nearest`] answers `v` without converting it exactly (a cell
+    /// with one candidate, or a clear ranking by the cheap conversion): the tests' measure of
+    /// the fast path.
     #[cfg(test)]
     fn answers_directly(&self, v: [f32; 3]) -> bool {
         let v = v.map(|c| c.clamp(0.0, 1.0));
@@ -266,16 +290,23 @@ impl NearestSearch {
         if cell & SINGLE != 0 {
             return true;
         }
-        let shared = &self.shared[cell as usize];
-        let near = shared
-            .tangent
-            .map(|r| r[0] * v[0] + r[1] * v[1] + r[2] * v[2] + r[3]);
-        let mut d: Vec<f32> = self.candidates[shared.start as usize..][..shared.len as usize]
+        let (list, far) = self.list(cell);
+        let Some((near, bound)) = self.space.to_distance_bounded(v) else {
+            return false;
+        };
+        let mut d: Vec<f32> = list
             .iter()
             .map(|&c| dist2(near, self.points[c as usize]))
             .collect();
         d.sort_by(f32::total_cmp);
-        d[1] - d[0] > shared.margin
+        d[1] - d[0] > 2.0 * (bound + POSITION_SLACK) * far + SQUARED_SLACK
+    }
+
+    /// The grid cell entry of `v`, in the unit cube.
+    #[inline]
+    fn cell_of(&self, v: [f32; 3]) -> u32 {
+        let [i, j, k] = v.map(|c| self.axis.of(c));
+        self.cells[(i * self.grid + j) * self.grid + k]
     }
 
     /// The same answer by comparing every palette colour: the reference the grid is checked
@@ -296,38 +327,6 @@ fn nearest_point(q: [f32; 3], points: &[[f32; 3]]) -> (u16, f32) {
         }
     }
     (best.0, best.1.sqrt())
-}
-
-/// The stand-in and margin of the cell `lo..=hi` with several candidates (`start` and `len`
-/// left 0).
-fn shared_cell(
-    lo: [f32; 3],
-    hi: [f32; 3],
-    space: Space,
-    list: &[u16],
-    points: &[[f32; 3]],
-) -> SharedCell {
-    let (tangent, margin) = match space.tangent(lo, hi) {
-        Some((tangent, bound)) => {
-            let farthest = list
-                .iter()
-                .flat_map(|&a| list.iter().map(move |&b| (a, b)))
-                .map(|(a, b)| dist2(points[a as usize], points[b as usize]))
-                .fold(0.0, f32::max)
-                .sqrt();
-            (
-                tangent,
-                2.0 * (bound + POSITION_SLACK) * farthest + SQUARED_SLACK,
-            )
-        }
-        None => ([[0.0; 4]; 3], f32::INFINITY),
-    };
-    SharedCell {
-        tangent,
-        margin,
-        start: 0,
-        len: 0,
-    }
 }
 
 /// The palette indices that can be nearest somewhere in the grid cell `low` (per-channel cell

@@ -68,48 +68,76 @@ pub fn from_linear(rgb: [f32; 3]) -> [f32; 3] {
     apply(&TO_LAB, [l, m, s])
 }
 
-/// An affine stand-in for [`from_linear`] over the box `lo..=hi` of linear colours: rows
-/// `[a, b, c, t]` with `from_linear(q)[i] ≈ a·q₀ + b·q₁ + c·q₂ + t`, and a bound on the
-/// Euclidean distance between the two anywhere in the box (in exact arithmetic; the caller
-/// adds slack for rounding and for [`cbrt4`]). `None` where a cone response reaches 0 in the
-/// box, where the cube root's slope is unbounded.
+/// Mantissa bits that pick a chord of [`Chords`] within an octave: 32 chords per octave.
+const CHORD_BITS: u32 = 5;
+/// Octaves of cone response the chords cover, `2^-24 ..= 2` (the unit cube's responses are at
+/// most 1); below, one chord from 0; above, none.
+const CHORD_OCTAVES: i32 = 25;
+
+/// The cube root as a table of chords, for a cheap Oklab with a known error bound.
 ///
-/// The stand-in is the tangent at the box's centre. Per cone response `x`, linear in the colour
-/// and so within `w` of its centre value `c` over the box, Taylor's theorem bounds the tangent's
-/// error by `½·max|∛''|·w² = ⅑·lo^(−5/3)·w²`, the second derivative being largest in size at
-/// the smallest response `lo` (at the box's low corner, the matrix being positive); the second
-/// matrix stretches that error vector by at most [`TO_LAB_NORM`].
-pub fn tangent(lo: [f32; 3], hi: [f32; 3]) -> Option<([[f32; 4]; 3], f32)> {
-    let centre: [f32; 3] = std::array::from_fn(|i| 0.5 * (lo[i] + hi[i]));
-    let (low, mid, high) = (
-        apply(&TO_LMS, lo),
-        apply(&TO_LMS, centre),
-        apply(&TO_LMS, hi),
-    );
-    if low.iter().any(|&x| x <= 0.0) {
-        return None;
+/// On each interval `[x₀, x₁]` (32 per octave of `x`, so indexed by the float's exponent and
+/// top mantissa bits), `∛x ≈ a + b·x` with `b` the chord's slope. The cube root is concave, so
+/// it lies above its chord, furthest at `x*` where its slope equals the chord's,
+/// `x* = (3b)^(−3/2)`: that distance is the interval's exact error bound (about
+/// `3·10⁻⁵·∛x`), kept with each chord.
+struct Chords {
+    /// Per interval: intercept, slope, and the largest error.
+    table: Vec<[f32; 3]>,
+}
+
+impl Chords {
+    fn new() -> Chords {
+        let per = 1usize << CHORD_BITS;
+        let low = 2f64.powi(1 - CHORD_OCTAVES);
+        let chord = |x0: f64, x1: f64| {
+            let (c0, c1) = (x0.cbrt(), x1.cbrt());
+            let b = (c1 - c0) / (x1 - x0);
+            let a = c0 - b * x0;
+            let at = (3.0 * b).powf(-1.5);
+            let err = at.cbrt() - (a + b * at);
+            [a as f32, b as f32, err as f32 * 1.001 + 1e-9]
+        };
+        let mut table = vec![chord(0.0, low)];
+        for octave in 0..CHORD_OCTAVES {
+            let base = low * 2f64.powi(octave);
+            for k in 0..per {
+                let step = base / per as f64;
+                table.push(chord(base + k as f64 * step, base + (k + 1) as f64 * step));
+            }
+        }
+        // Above the covered range: no bound.
+        table.push([0.0, 0.0, f32::INFINITY]);
+        Chords { table }
     }
-    let mut error2 = 0.0;
-    // d∛x/dx at the centre response, per cone.
-    let mut slope = [0.0; 3];
-    for k in 0..3 {
-        let (x, w) = (mid[k] as f64, 0.5 * (high[k] - low[k]) as f64);
-        slope[k] = x.cbrt() / (3.0 * x);
-        error2 += ((low[k] as f64).powf(-5.0 / 3.0) * w * w / 9.0).powi(2);
+
+    /// The chord for `x ≥ 0`.
+    #[inline]
+    fn of(&self, x: f32) -> [f32; 3] {
+        // The octaves start at 2^(1 - CHORD_OCTAVES): exponent bits 128 - CHORD_OCTAVES.
+        let first = ((128 - CHORD_OCTAVES) as u32) << CHORD_BITS;
+        let key = x.to_bits() >> (23 - CHORD_BITS);
+        let i = (key + 1).saturating_sub(first) as usize;
+        self.table[i.min(self.table.len() - 1)]
     }
-    let root = mid.map(|x| (x as f64).cbrt());
-    let value = apply(&TO_LAB, root.map(|r| r as f32));
-    let rows = std::array::from_fn(|i| {
-        // Row i of TO_LAB · diag(slope) · TO_LMS.
-        let a: [f32; 3] = std::array::from_fn(|j| {
-            (0..3)
-                .map(|k| TO_LAB[i][k] as f64 * slope[k] * TO_LMS[k][j] as f64)
-                .sum::<f64>() as f32
-        });
-        let t = value[i] - (a[0] * centre[0] + a[1] * centre[1] + a[2] * centre[2]);
-        [a[0], a[1], a[2], t]
-    });
-    Some((rows, TO_LAB_NORM * error2.sqrt() as f32))
+}
+
+/// [`from_linear`] by chords instead of cube roots, with a bound on its Euclidean distance
+/// from the exact Oklab (in exact arithmetic; callers add slack for rounding and for
+/// [`cbrt4`]'s error): the chords' errors per cone, stretched by at most [`TO_LAB_NORM`]. The
+/// bound is infinite for responses beyond the table.
+#[inline]
+pub fn from_linear_by_chords(rgb: [f32; 3]) -> ([f32; 3], f32) {
+    static CHORDS: std::sync::OnceLock<Chords> = std::sync::OnceLock::new();
+    let chords = CHORDS.get_or_init(Chords::new);
+    let lms = apply(&TO_LMS, rgb).map(|v| v.max(0.0));
+    let [l, m, s] = lms.map(|x| chords.of(x));
+    let root = [
+        l[0] + l[1] * lms[0],
+        m[0] + m[1] * lms[1],
+        s[0] + s[1] * lms[2],
+    ];
+    (apply(&TO_LAB, root), TO_LAB_NORM * (l[2] + m[2] + s[2]))
 }
 
 #[cfg(test)]
@@ -137,34 +165,34 @@ mod tests {
     }
 
     #[test]
-    fn the_tangent_stays_within_its_bound() {
+    fn chords_stay_within_their_bound() {
         let mut rng = StdRng::seed_from_u64(3);
         let mut tightest: f32 = 0.0;
-        for _ in 0..2000 {
-            let side = [1.0 / 64.0, 1.0 / 16.0][rng.random_range(0..2)];
-            let lo: [f32; 3] = std::array::from_fn(|_| rng.random::<f32>() * (1.0 - side));
-            let hi = lo.map(|v| v + side);
-            let Some((rows, bound)) = tangent(lo, hi) else {
-                continue;
-            };
-            for _ in 0..20 {
-                let q: [f32; 3] = std::array::from_fn(|i| lo[i] + rng.random::<f32>() * side);
-                let exact = Oklab::from_color_unclamped(LinSrgb::new(q[0], q[1], q[2]));
-                let e = [exact.l, exact.a, exact.b];
-                let miss = (0..3)
-                    .map(|i| {
-                        let r = rows[i];
-                        (r[0] * q[0] + r[1] * q[1] + r[2] * q[2] + r[3] - e[i]).powi(2)
-                    })
-                    .sum::<f32>()
-                    .sqrt();
-                assert!(miss <= bound + 2e-6, "{lo:?} {q:?}: {miss} > {bound}");
-                tightest = tightest.max(miss / (bound + 2e-6));
+        let mut worst_bound: f32 = 0.0;
+        for n in 0..200_000 {
+            // Dark colours, where the cube root bends hardest, and the whole cube.
+            let scale = [1.0, 0.02, 1e-5][n % 3];
+            let q: [f32; 3] = std::array::from_fn(|_| rng.random::<f32>() * scale);
+            let (near, bound) = from_linear_by_chords(q);
+            let exact =
+                Oklab::from_color_unclamped(LinSrgb::new(q[0] as f64, q[1] as f64, q[2] as f64));
+            let miss = [exact.l, exact.a, exact.b]
+                .iter()
+                .zip(near)
+                .map(|(e, n)| (e - n as f64).powi(2))
+                .sum::<f64>()
+                .sqrt() as f32;
+            assert!(miss <= bound + 1e-6, "{q:?}: {miss} > {bound}");
+            tightest = tightest.max(miss / (bound + 1e-6));
+            if scale == 1.0 {
+                worst_bound = worst_bound.max(bound);
             }
         }
-        // The bound is not wildly loose either: some errors come within 10x of it.
-        assert!(tightest > 0.1, "{tightest}");
-        assert!(tangent([0.0; 3], [1.0 / 64.0; 3]).is_none());
+        // The bound is not loose either: some errors come within 4x of it; and over the
+        // cube's brighter part it stays small (about 3e-5 per unit of cube root, 3 cones).
+        assert!(tightest > 0.25, "{tightest}");
+        assert!(worst_bound < 4e-4, "{worst_bound}");
+        assert_eq!(from_linear_by_chords([3.0; 3]).1, f32::INFINITY);
     }
 
     #[test]

@@ -66,17 +66,17 @@ impl Space {
         }
     }
 
-    /// An affine stand-in for [`Space::to_distance`] over the working-space box `lo..=hi`, with
-    /// a bound on its distance from the real map there (before rounding; see
-    /// [`oklab::tangent`]), where one is known: the default Oklab of linear light, and the two
-    /// spaces where the map is the identity. `None` elsewhere (the callers then convert).
-    pub fn tangent(&self, lo: [f32; 3], hi: [f32; 3]) -> Option<([[f32; 4]; 3], f32)> {
+    /// [`Space::to_distance`] approximately and cheaply, with a bound on the distance from the
+    /// exact map (before rounding; see [`oklab::from_linear_by_chords`]), where one is known:
+    /// the default Oklab of linear light, and the two spaces where the map is the identity.
+    /// `None` elsewhere (the callers then convert exactly).
+    #[inline]
+    pub fn to_distance_bounded(&self, w: [f32; 3]) -> Option<([f32; 3], f32)> {
         match (self.colorspace, self.distance) {
-            (Colorspace::Linear, Distance::Oklab) => oklab::tangent(lo, hi),
-            (Colorspace::Linear, Distance::Linear) | (Colorspace::Srgb, Distance::Rgb) => Some((
-                std::array::from_fn(|i| std::array::from_fn(|j| f32::from(i == j))),
-                0.0,
-            )),
+            (Colorspace::Linear, Distance::Oklab) => Some(oklab::from_linear_by_chords(w)),
+            (Colorspace::Linear, Distance::Linear) | (Colorspace::Srgb, Distance::Rgb) => {
+                Some((w, 0.0))
+            }
             _ => None,
         }
     }
