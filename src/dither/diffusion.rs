@@ -344,7 +344,7 @@ fn diffuse_row(
                 continue;
             }
             let e = grid.get(here + 3 * x);
-            let p = work.pixels[i];
+            let p = work.pixel(i);
             let v = [0, 1, 2].map(|c| (p[c] + e[c]).clamp(-OVERSHOOT, 1.0 + OVERSHOOT));
             let k = search.nearest(v);
             out[x] = k;
@@ -380,7 +380,8 @@ mod tests {
             let (x, y) = (rng.random_range(0..width), rng.random_range(0..height));
             img.get_pixel_mut(x, y).0[3] = 0;
         }
-        let work = Working::load(&img.into(), Colorspace::Linear, 1);
+        let img = image::DynamicImage::from(img);
+        let work = Working::load(&img, Colorspace::Linear, 1);
         let palette = Palette::new("random", (0..12).map(|_| rng.random()).collect()).unwrap();
         let search = NearestSearch::new(&palette, Space::default());
         for (k, name) in ErrorDiffusion::ALL {

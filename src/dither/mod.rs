@@ -198,7 +198,7 @@ pub fn dither_working(work: &Working, palette: &Palette, opts: &DitherOptions) -
                 for (x, o) in row.iter_mut().enumerate() {
                     let i = y * work.width + x;
                     *o = if work.is_opaque(i) {
-                        search.nearest(work.pixels[i])
+                        search.nearest(work.pixel(i))
                     } else {
                         TRANSPARENT
                     };

@@ -43,6 +43,10 @@ const FINE_GRID: usize = 64;
 const COARSE_GRID: usize = 32;
 /// Safety factor on the sampled cell radius (see the module documentation).
 const RADIUS_MARGIN: f32 = 1.5;
+/// Cells per axis of the blocks the grid is first built over.
+const SPAN: usize = 4;
+/// The safety factor for blocks, larger than a cell's: the map bends more across a block.
+const BLOCK_MARGIN: f32 = 2.0;
 
 /// The nearest-colour index of one palette in one [`Space`].
 #[derive(Debug, Clone)]
@@ -121,11 +125,6 @@ impl Axis {
         let bits = (1.0 + c.clamp(0.0, TOP)).to_bits();
         self.cell[(bits >> (23 - AXIS_BITS)) as usize & (AXIS_STEPS - 1)] as usize
     }
-
-    /// The low and high edges of cells `at` (one per channel).
-    fn bounds(&self, at: [usize; 3]) -> ([f32; 3], [f32; 3]) {
-        (at.map(|i| self.edges[i]), at.map(|i| self.edges[i + 1]))
-    }
 }
 
 /// The flag of a cell whose only candidate is the low bits.
@@ -171,12 +170,33 @@ impl NearestSearch {
                 space.to_distance(at.map(|c| axis.edges[c]))
             })
             .collect();
+        // Blocks of SPAN³ cells first, over every colour; then each cell over its block's
+        // candidates only (a colour that cannot be nearest anywhere in the block cannot be in
+        // any of its cells), and a block with one candidate gives it to all its cells at once.
+        let all: Vec<u16> = (0..points.len() as u16).collect();
+        let blocks = grid / SPAN;
+        let per_block: Vec<Vec<u16>> = (0..blocks * blocks * blocks)
+            .into_par_iter()
+            .map(|b| {
+                let at = [b / (blocks * blocks), b / blocks % blocks, b % blocks];
+                let block = Block {
+                    low: at.map(|i| i * SPAN),
+                    span: SPAN,
+                };
+                candidates(block, &axis, space, &corners, &points, &all, BLOCK_MARGIN)
+            })
+            .collect();
         let per_cell: Vec<Vec<u16>> = (0..grid * grid * grid)
             .into_par_iter()
             .map(|cell| {
-                let at = [cell / (grid * grid), cell / grid % grid, cell % grid];
-                let (lo, hi) = axis.bounds(at);
-                cell_candidates(at, grid, lo, hi, space, &corners, &points)
+                let low = [cell / (grid * grid), cell / grid % grid, cell % grid];
+                let [a, b, c] = low.map(|i| i / SPAN);
+                let among = &per_block[(a * blocks + b) * blocks + c];
+                if among.len() == 1 {
+                    return among.clone();
+                }
+                let block = Block { low, span: 1 };
+                candidates(block, &axis, space, &corners, &points, among, RADIUS_MARGIN)
             })
             .collect();
         let mut cells = Vec::with_capacity(per_cell.len());
@@ -329,28 +349,46 @@ fn nearest_point(q: [f32; 3], points: &[[f32; 3]]) -> (u16, f32) {
     (best.0, best.1.sqrt())
 }
 
-/// The palette indices that can be nearest somewhere in the grid cell `low` (per-channel cell
-/// numbers), which spans `lo..=hi`.
-fn cell_candidates(
+/// A box of `span`³ grid cells whose first cell is `low` (per-channel cell numbers).
+#[derive(Debug, Clone, Copy)]
+struct Block {
     low: [usize; 3],
-    grid: usize,
-    lo: [f32; 3],
-    hi: [f32; 3],
+    span: usize,
+}
+
+/// The colours of `among` that can be nearest somewhere in `block`: every colour within
+/// `d0 + 2r` of the block centre's image (module docs), `r` the corners' largest deviation
+/// times `margin`.
+fn candidates(
+    block: Block,
+    axis: &Axis,
     space: Space,
     corners: &[[f32; 3]],
     points: &[[f32; 3]],
+    among: &[u16],
+    margin: f32,
 ) -> Vec<u16> {
+    let Block { low, span } = block;
+    let lo = low.map(|i| axis.edges[i]);
+    let hi = low.map(|i| axis.edges[i + span]);
     let centre = space.to_distance(std::array::from_fn(|i| 0.5 * (lo[i] + hi[i])));
-    let side = grid + 1;
+    let side = axis.edges.len();
     let mut radius2: f32 = 0.0;
     for t in 0..8 {
-        let [a, b, c] = [low[0] + (t >> 2), low[1] + (t >> 1 & 1), low[2] + (t & 1)];
-        radius2 = radius2.max(dist2(corners[(a * side + b) * side + c], centre));
+        let [a, b, c] = [t >> 2, t >> 1 & 1, t & 1].map(|bit| bit * span);
+        let corner = corners[((low[0] + a) * side + low[1] + b) * side + low[2] + c];
+        radius2 = radius2.max(dist2(corner, centre));
     }
-    let radius = radius2.sqrt() * RADIUS_MARGIN;
-    let (_, d0) = nearest_point(centre, points);
+    let radius = radius2.sqrt() * margin;
+    let d0 = among
+        .iter()
+        .map(|&i| dist2(centre, points[i as usize]))
+        .fold(f32::INFINITY, f32::min)
+        .sqrt();
     let keep = (d0 + 2.0 * radius).powi(2);
-    (0..points.len() as u16)
+    among
+        .iter()
+        .copied()
         .filter(|&i| dist2(centre, points[i as usize]) <= keep)
         .collect()
 }

@@ -132,7 +132,7 @@ pub(crate) fn dither_thresholds(
                 _ => 0.5,
             };
             *o = if work.is_opaque(i) {
-                choose(search, work.pixels[i], 0.5 + strength * (t - 0.5))
+                choose(search, work.pixel(i), 0.5 + strength * (t - 0.5))
             } else {
                 TRANSPARENT
             };

@@ -63,7 +63,7 @@ pub(crate) fn riemersma(work: &Working, search: &NearestSearch, strength: f32, o
             out[i] = TRANSPARENT;
             continue;
         }
-        let mut v = work.pixels[i];
+        let mut v = work.pixel(i);
         for (k, w) in weights.iter().enumerate() {
             let e = history[(head + k) % HISTORY];
             for c in 0..3 {

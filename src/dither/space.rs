@@ -85,41 +85,53 @@ impl Space {
 /// An image loaded for dithering: working-space colour per pixel, and which pixels are opaque
 /// enough to be dithered (the others become the transparent entry).
 #[derive(Debug, Clone)]
-pub struct Working {
+pub struct Working<'a> {
     /// Width in pixels.
     pub width: usize,
     /// Height in pixels.
     pub height: usize,
     /// Row-major working-space colours (straight, not premultiplied).
-    pub pixels: Vec<[f32; 3]>,
+    pixels: Pixels<'a>,
     /// Per pixel, whether it is dithered; `None` when every pixel is.
     pub opaque: Option<Vec<bool>>,
 }
 
-impl Working {
+/// Where a [`Working`] image's colours come from.
+#[derive(Debug, Clone)]
+enum Pixels<'a> {
+    /// The 8-bit image's own bytes, `step` per pixel (3 or 4), read through a table of the 256
+    /// levels' working-space values: converting a 4096² image up front wrote 200 MB and cost
+    /// more than diffusing it.
+    Levels {
+        raw: &'a [u8],
+        step: usize,
+        table: [f32; 256],
+    },
+    /// Every other image, converted once.
+    Converted(Vec<[f32; 3]>),
+}
+
+impl Working<'_> {
     /// Load `img`. A pixel whose alpha, on an 8-bit scale, is below `alpha_threshold` is
     /// transparent; any other keeps its colour and becomes opaque.
-    pub fn load(img: &DynamicImage, colorspace: Colorspace, alpha_threshold: u8) -> Working {
+    pub fn load(img: &DynamicImage, colorspace: Colorspace, alpha_threshold: u8) -> Working<'_> {
         let (width, height) = (img.width() as usize, img.height() as usize);
         let threshold = alpha_threshold as f32 / 255.0;
         let space = Space {
             colorspace,
             distance: Distance::Oklab,
         };
-        let (pixels, alpha): (Vec<[f32; 3]>, Option<Vec<f32>>) = match img {
-            DynamicImage::ImageRgb8(buf) => (
-                buf.as_raw()
-                    .par_chunks_exact(3)
-                    .map(|p| space.from_srgb8([p[0], p[1], p[2]]))
-                    .collect(),
-                None,
-            ),
+        let levels = |raw, step| Pixels::Levels {
+            raw,
+            step,
+            table: std::array::from_fn(|v| space.from_srgb8([v as u8; 3])[0]),
+        };
+        let (pixels, alpha): (Pixels, Option<Vec<f32>>) = match img {
+            DynamicImage::ImageRgb8(buf) => (levels(buf.as_raw().as_slice(), 3), None),
             DynamicImage::ImageRgba8(buf) => {
                 let raw = buf.as_raw();
                 (
-                    raw.par_chunks_exact(4)
-                        .map(|p| space.from_srgb8([p[0], p[1], p[2]]))
-                        .collect(),
+                    levels(raw.as_slice(), 4),
                     Some(raw.chunks_exact(4).map(|p| p[3] as f32 / 255.0).collect()),
                 )
             }
@@ -127,7 +139,7 @@ impl Working {
                 // Float images hold linear light (see `io`).
                 let buf = img.to_rgba32f();
                 let raw = buf.as_raw();
-                let pixels = raw
+                let pixels: Vec<[f32; 3]> = raw
                     .par_chunks_exact(4)
                     .map(|p| {
                         let lin = [p[0], p[1], p[2]].map(|v| v.clamp(0.0, 1.0));
@@ -141,12 +153,12 @@ impl Working {
                     .color()
                     .has_alpha()
                     .then(|| raw.chunks_exact(4).map(|p| p[3]).collect());
-                (pixels, alpha)
+                (Pixels::Converted(pixels), alpha)
             }
             _ => {
                 let buf = img.to_rgba16();
                 let raw = buf.as_raw();
-                let pixels = raw
+                let pixels: Vec<[f32; 3]> = raw
                     .par_chunks_exact(4)
                     .map(|p| {
                         let enc = [p[0], p[1], p[2]].map(|v| v as f32 / 65535.0);
@@ -160,7 +172,7 @@ impl Working {
                     .color()
                     .has_alpha()
                     .then(|| raw.chunks_exact(4).map(|p| p[3] as f32 / 65535.0).collect());
-                (pixels, alpha)
+                (Pixels::Converted(pixels), alpha)
             }
         };
         // Compare on the 8-bit scale the threshold is given in, so 16-bit and float alpha agree.
@@ -176,6 +188,18 @@ impl Working {
             height,
             pixels,
             opaque,
+        }
+    }
+
+    /// The working-space colour of pixel `i` (row-major).
+    #[inline(always)]
+    pub fn pixel(&self, i: usize) -> [f32; 3] {
+        match &self.pixels {
+            Pixels::Levels { raw, step, table } => {
+                let p = &raw[i * step..i * step + 3];
+                [p[0], p[1], p[2]].map(|v| table[v as usize])
+            }
+            Pixels::Converted(pixels) => pixels[i],
         }
     }
 
