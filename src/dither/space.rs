@@ -45,7 +45,7 @@ impl Space {
     pub fn from_srgb8(&self, c: [u8; 3]) -> [f32; 3] {
         match self.colorspace {
             Colorspace::Linear => c.map(|v| srgb::decode_table_u8()[v as usize]),
-            Colorspace::Srgb => c.map(|v| v as f32 / 255.0),
+            Colorspace::Srgb => c.map(|v| STORED_LEVELS[v as usize]),
         }
     }
 
@@ -96,6 +96,17 @@ pub struct Working<'a> {
     pub opaque: Option<Vec<bool>>,
 }
 
+/// The 256 levels as stored values, `v / 255`: the sRGB working space's [`Space::from_srgb8`].
+static STORED_LEVELS: [f32; 256] = {
+    let mut t = [0.0; 256];
+    let mut v = 0;
+    while v < 256 {
+        t[v] = v as f32 / 255.0;
+        v += 1;
+    }
+    t
+};
+
 /// Where a [`Working`] image's colours come from.
 #[derive(Debug, Clone)]
 enum Pixels<'a> {
@@ -105,7 +116,7 @@ enum Pixels<'a> {
     Levels {
         raw: &'a [u8],
         step: usize,
-        table: [f32; 256],
+        table: &'static [f32; 256],
     },
     /// Every other image, converted once.
     Converted(Vec<[f32; 3]>),
@@ -117,14 +128,13 @@ impl Working<'_> {
     pub fn load(img: &DynamicImage, colorspace: Colorspace, alpha_threshold: u8) -> Working<'_> {
         let (width, height) = (img.width() as usize, img.height() as usize);
         let threshold = alpha_threshold as f32 / 255.0;
-        let space = Space {
-            colorspace,
-            distance: Distance::Oklab,
-        };
         let levels = |raw, step| Pixels::Levels {
             raw,
             step,
-            table: std::array::from_fn(|v| space.from_srgb8([v as u8; 3])[0]),
+            table: match colorspace {
+                Colorspace::Linear => srgb::decode_table_u8(),
+                Colorspace::Srgb => &STORED_LEVELS,
+            },
         };
         let (pixels, alpha): (Pixels, Option<Vec<f32>>) = match img {
             DynamicImage::ImageRgb8(buf) => (levels(buf.as_raw().as_slice(), 3), None),
