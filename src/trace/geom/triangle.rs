@@ -42,60 +42,15 @@ impl<R: Real> TriangleGeom<R> {
             == R::ZERO
     }
 
-    /// The hit in `(0, t_max)`, if any.
+    /// The hit in `(0, t_max)`, if any: [`intersect_lanes`] on one lane, so the BVH's packed
+    /// leaves and this test give the same bits.
     #[inline]
     pub fn intersect(&self, ray: &TraceRay<R>, t_max: R) -> Option<TriangleHit<R>> {
-        let zero = R::ZERO;
-        let [kx, ky, kz] = ray.k;
-        let [sx, sy, sz] = ray.shear.to_array();
-        // Per vertex (x, y, z) in the ray's sheared frame; arrays, not the vector's `Index`
-        // (a match per access).
-        let mut q = [[zero; 3]; 3];
-        for (qi, pi) in q.iter_mut().zip(self.p) {
-            let v = (pi - ray.origin).to_array();
-            let (x, y, z) = (v[kx], v[ky], v[kz]);
-            *qi = [x + sx * z, y + sy * z, z];
-        }
-        let e0 = q[1][0] * q[2][1] - q[1][1] * q[2][0];
-        let e1 = q[2][0] * q[0][1] - q[2][1] * q[0][0];
-        let e2 = q[0][0] * q[1][1] - q[0][1] * q[1][0];
-        if (e0 < zero || e1 < zero || e2 < zero) && (e0 > zero || e1 > zero || e2 > zero) {
-            return None;
-        }
-        let det = e0 + e1 + e2;
-        if det == zero {
-            return None;
-        }
-        let z = [q[0][2] * sz, q[1][2] * sz, q[2][2] * sz];
-        let t_scaled = e0 * z[0] + e1 * z[1] + e2 * z[2];
-        if det < zero && (t_scaled >= zero || t_scaled < t_max * det) {
-            return None;
-        }
-        if det > zero && (t_scaled <= zero || t_scaled > t_max * det) {
-            return None;
-        }
-        let inv_det = R::ONE / det;
-        let t = t_scaled * inv_det;
-        // Reject t not provably positive (pbrt-v4's bound on the error of t).
-        let max3 = |a: R, b: R, c: R| a.abs().max(b.abs()).max(c.abs());
-        let max_zt = max3(z[0], z[1], z[2]);
-        let max_xt = max3(q[0][0], q[1][0], q[2][0]);
-        let max_yt = max3(q[0][1], q[1][1], q[2][1]);
-        let delta_z = gamma::<R>(3) * max_zt;
-        let delta_x = gamma::<R>(5) * (max_xt + max_zt);
-        let delta_y = gamma::<R>(5) * (max_yt + max_zt);
-        let two = R::from_f64(2.0);
-        let delta_e = two * (gamma::<R>(2) * max_xt * max_yt + delta_y * max_xt + delta_x * max_yt);
-        let max_e = max3(e0, e1, e2);
-        let delta_t = R::from_f64(3.0)
-            * (gamma::<R>(3) * max_e * max_zt + delta_e * max_zt + delta_z * max_e)
-            * inv_det.abs();
-        if t <= delta_t || t >= t_max {
-            return None;
-        }
-        Some(TriangleHit {
-            t,
-            b: [e0 * inv_det, e1 * inv_det, e2 * inv_det],
+        let p = self.p.map(|v| v.to_array().map(|c| [c]));
+        let hits = intersect_lanes(&p, ray, t_max);
+        (hits.t[0] < t_max).then(|| TriangleHit {
+            t: hits.t[0],
+            b: hits.b.map(|b| b[0]),
         })
     }
 
@@ -125,6 +80,95 @@ impl<R: Real> TriangleGeom<R> {
             material: self.material,
         }
     }
+}
+
+/// `N` triangles' vertices stored lanes last: `p[vertex][axis][lane]`, so one ray is tested
+/// against all `N` with the same arithmetic on contiguous `[R; N]` rows (what the compiler turns
+/// into vector instructions).
+pub type TriangleLanes<R, const N: usize> = [[[R; N]; 3]; 3];
+
+/// Per-lane results of [`intersect_lanes`]: `t` is +∞ where a lane misses.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LaneHits<R: Real, const N: usize> {
+    /// Hit distance in `(0, t_max)`, or +∞.
+    pub t: [R; N],
+    /// Barycentric weights of p0, p1, p2 (meaningful where `t` is finite).
+    pub b: [[R; N]; 3],
+}
+
+/// The watertight test of one ray against `N` triangles at once, every lane computed with the
+/// operations (and the order of operations) of the scalar formulation, and a lane's answer
+/// selected at the end instead of by early returns. A lane whose three vertices coincide (the
+/// padding of a partly filled leaf) has all edge functions exactly 0 and never hits.
+#[inline(always)]
+pub fn intersect_lanes<R: Real, const N: usize>(
+    p: &TriangleLanes<R, N>,
+    ray: &TraceRay<R>,
+    t_max: R,
+) -> LaneHits<R, N> {
+    let zero = R::ZERO;
+    let [kx, ky, kz] = ray.k;
+    let o = ray.origin.to_array();
+    let [sx, sy, sz] = ray.shear.to_array();
+    // Vertices in the ray's sheared frame, per vertex and lane.
+    let mut qx = [[zero; N]; 3];
+    let mut qy = [[zero; N]; 3];
+    let mut qz = [[zero; N]; 3];
+    for v in 0..3 {
+        for l in 0..N {
+            let (x, y, z) = (
+                p[v][kx][l] - o[kx],
+                p[v][ky][l] - o[ky],
+                p[v][kz][l] - o[kz],
+            );
+            qx[v][l] = x + sx * z;
+            qy[v][l] = y + sy * z;
+            qz[v][l] = z;
+        }
+    }
+    let gamma3 = gamma::<R>(3);
+    let gamma5 = gamma::<R>(5);
+    let gamma2 = gamma::<R>(2);
+    let (two, three) = (R::from_f64(2.0), R::from_f64(3.0));
+    let mut out = LaneHits {
+        t: [R::INFINITY; N],
+        b: [[zero; N]; 3],
+    };
+    for l in 0..N {
+        let e0 = qx[1][l] * qy[2][l] - qy[1][l] * qx[2][l];
+        let e1 = qx[2][l] * qy[0][l] - qy[2][l] * qx[0][l];
+        let e2 = qx[0][l] * qy[1][l] - qy[0][l] * qx[1][l];
+        // Non-short-circuit `&`/`|` so the lanes stay branch-free.
+        let mixed =
+            ((e0 < zero) | (e1 < zero) | (e2 < zero)) & ((e0 > zero) | (e1 > zero) | (e2 > zero));
+        let det = e0 + e1 + e2;
+        let z = [qz[0][l] * sz, qz[1][l] * sz, qz[2][l] * sz];
+        let t_scaled = e0 * z[0] + e1 * z[1] + e2 * z[2];
+        let behind_neg = (det < zero) & ((t_scaled >= zero) | (t_scaled < t_max * det));
+        let behind_pos = (det > zero) & ((t_scaled <= zero) | (t_scaled > t_max * det));
+        let inv_det = R::ONE / det;
+        let t = t_scaled * inv_det;
+        // Reject t not provably positive (pbrt-v4's bound on the error of t).
+        let max3 = |a: R, b: R, c: R| a.abs().max(b.abs()).max(c.abs());
+        let max_zt = max3(z[0], z[1], z[2]);
+        let max_xt = max3(qx[0][l], qx[1][l], qx[2][l]);
+        let max_yt = max3(qy[0][l], qy[1][l], qy[2][l]);
+        let delta_z = gamma3 * max_zt;
+        let delta_x = gamma5 * (max_xt + max_zt);
+        let delta_y = gamma5 * (max_yt + max_zt);
+        let delta_e = two * (gamma2 * max_xt * max_yt + delta_y * max_xt + delta_x * max_yt);
+        let max_e = max3(e0, e1, e2);
+        let delta_t =
+            three * (gamma3 * max_e * max_zt + delta_e * max_zt + delta_z * max_e) * inv_det.abs();
+        let miss = mixed | (det == zero) | behind_neg | behind_pos | (t <= delta_t) | (t >= t_max);
+        if !miss {
+            out.t[l] = t;
+        }
+        out.b[0][l] = e0 * inv_det;
+        out.b[1][l] = e1 * inv_det;
+        out.b[2][l] = e2 * inv_det;
+    }
+    out
 }
 
 #[cfg(test)]

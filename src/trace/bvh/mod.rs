@@ -1,18 +1,28 @@
-//! A bounding volume hierarchy over every primitive of a scene, built with the surface-area
-//! heuristic on binned centroids, flattened depth-first (a node's first child follows it), and
-//! traversed near child first.
+//! A bounding volume hierarchy over every primitive of a scene: built as a binary tree with the
+//! surface-area heuristic on binned centroids (`build.rs`), collapsed into 4-wide nodes whose
+//! child boxes one ray tests at once (`wide.rs`), and traversed nearest child first with pending
+//! boxes culled against the closest hit. A leaf's triangles are also packed lanes last (one
+//! [`TriangleLanes`] per leaf, contiguous), so a leaf is one watertight test over four triangles;
+//! its spheres follow in the primitive list and are tested one by one.
 //!
 //! Two queries, as in pbrt-v4's `Intersect`/`IntersectP`: [`Bvh::closest_hit`] for camera,
 //! mirror and refracted rays, and [`Bvh::any_hit`] for shadow rays, which stops at the first
 //! blocker. Both count the work they do ([`TraversalCounts`]) for `--stats`.
 
+mod build;
+mod wide;
+
+use arrayvec::ArrayVec;
+
 use super::geom::SurfaceHit;
 use super::geom::bounds::Bounds;
 use super::geom::ray::TraceRay;
 use super::geom::sphere::SphereGeom;
-use super::geom::triangle::{TriangleGeom, TriangleHit};
+use super::geom::triangle::{LaneHits, TriangleGeom, TriangleHit, TriangleLanes, intersect_lanes};
 use super::real::{Real, Vector};
 use super::scene::Scene;
+use build::{BuildItem, MAX_DEPTH, MAX_LEAF, Node};
+use wide::{LEAF, SlabRay, W, WideNode};
 
 /// A primitive, stored in BVH leaf order.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -52,9 +62,9 @@ pub struct PrimitiveHit<R: Real> {
 /// Work done by traversals, summed per thread and reported by `--stats`.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct TraversalCounts {
-    /// BVH nodes whose box was tested.
+    /// Child boxes tested (each non-empty child of every wide node visited).
     pub node_tests: u64,
-    /// Ray–primitive intersection tests.
+    /// Ray–primitive intersection tests (a packed leaf counts its triangles, not its lanes).
     pub primitive_tests: u64,
 }
 
@@ -65,40 +75,29 @@ impl std::ops::AddAssign for TraversalCounts {
     }
 }
 
+/// A leaf: its primitives are `first..first + triangles + spheres` in leaf order, triangles
+/// first; the triangles are also the first lanes of the leaf's pack.
 #[derive(Debug, Clone, Copy)]
-struct Node<R: Real> {
-    bounds: Bounds<R>,
-    /// Leaf: index of the first primitive. Interior: index of the second child.
-    offset: u32,
-    /// Leaf: number of primitives (> 0). Interior: 0.
-    count: u16,
-    /// Interior: split axis.
-    axis: u8,
+struct Leaf {
+    first: u32,
+    triangles: u8,
+    spheres: u8,
 }
 
 /// The hierarchy and the primitives in leaf order.
 #[derive(Debug, Clone)]
 pub struct Bvh<R: Real> {
-    nodes: Vec<Node<R>>,
+    nodes: Vec<WideNode<R>>,
+    leaves: Vec<Leaf>,
+    /// Per leaf, its triangles lanes last; unused lanes are degenerate (all vertices 0).
+    packs: Vec<TriangleLanes<R, MAX_LEAF>>,
     primitives: Vec<Primitive<R>>,
     skipped_degenerate: usize,
 }
 
-/// Bins per axis for the SAH sweep.
-const BINS: usize = 16;
-/// Most primitives a leaf may hold.
-const MAX_LEAF: usize = 4;
-/// Deepest level split by the SAH; below it, halving by order adds at most log2(n) < 32 levels,
-/// so the 64-entry traversal stack cannot overflow.
-const MAX_SAH_DEPTH: usize = 32;
-/// Cost of a node box test relative to a primitive test, in the SAH.
-const TRAVERSAL_COST: f64 = 0.5;
-
-struct BuildItem<R: Real> {
-    bounds: Bounds<R>,
-    centroid: R::V,
-    prim: Primitive<R>,
-}
+/// Pending entries a traversal can hold: at most W − 1 per level above the current node (the
+/// tree is at most [`MAX_DEPTH`] levels deep) plus the current node's W children.
+const STACK: usize = (W - 1) * (MAX_DEPTH + 1) + W;
 
 impl<R: Real> Bvh<R> {
     /// Build over all spheres and triangles of `scene` (which must have passed
@@ -133,13 +132,43 @@ impl<R: Real> Bvh<R> {
     }
 
     fn from_items(mut items: Vec<BuildItem<R>>, skipped_degenerate: usize) -> Bvh<R> {
-        let mut nodes = Vec::with_capacity(2 * items.len().max(1));
+        let mut bin: Vec<Node<R>> = Vec::with_capacity(2 * items.len().max(1));
         if !items.is_empty() {
-            build_node(&mut items, 0, 0, &mut nodes);
+            build::build_node(&mut items, 0, 0, &mut bin);
         }
+        let mut primitives: Vec<Primitive<R>> = items.into_iter().map(|i| i.prim).collect();
+        let mut leaves = Vec::new();
+        let mut packs = Vec::new();
+        let nodes = wide::collapse(&bin, |k| {
+            let (first, count) = (bin[k].offset as usize, bin[k].count as usize);
+            let prims = &mut primitives[first..first + count];
+            // Triangles first, in their order; then the spheres.
+            prims.sort_by_key(|p| matches!(p, Primitive::Sphere(_)));
+            let mut pack = [[[R::ZERO; MAX_LEAF]; 3]; 3];
+            let mut triangles = 0;
+            for p in prims.iter() {
+                if let Primitive::Triangle(t) = p {
+                    for (v, vertex) in t.p.iter().enumerate() {
+                        for (a, c) in vertex.to_array().into_iter().enumerate() {
+                            pack[v][a][triangles] = c;
+                        }
+                    }
+                    triangles += 1;
+                }
+            }
+            leaves.push(Leaf {
+                first: first as u32,
+                triangles: triangles as u8,
+                spheres: (count - triangles) as u8,
+            });
+            packs.push(pack);
+            (leaves.len() - 1) as u32
+        });
         Bvh {
             nodes,
-            primitives: items.into_iter().map(|i| i.prim).collect(),
+            leaves,
+            packs,
+            primitives,
             skipped_degenerate,
         }
     }
@@ -149,14 +178,17 @@ impl<R: Real> Bvh<R> {
         self.primitives.len()
     }
 
-    /// Number of nodes.
+    /// Number of (wide) nodes.
     pub fn node_count(&self) -> usize {
         self.nodes.len()
     }
 
-    /// Bytes held by the nodes and the primitives (what `--stats` reports per primitive).
+    /// Bytes held by the nodes, the leaves, their packed triangles and the primitives (what
+    /// `--stats` reports per primitive).
     pub fn memory_bytes(&self) -> usize {
-        self.nodes.len() * std::mem::size_of::<Node<R>>()
+        self.nodes.len() * std::mem::size_of::<WideNode<R>>()
+            + self.leaves.len() * std::mem::size_of::<Leaf>()
+            + self.packs.len() * std::mem::size_of::<TriangleLanes<R, MAX_LEAF>>()
             + self.primitives.len() * std::mem::size_of::<Primitive<R>>()
     }
 
@@ -190,19 +222,19 @@ impl<R: Real> Bvh<R> {
     ) -> Option<(usize, PrimitiveHit<R>)> {
         let mut best_t = t_max;
         let mut best: Option<(usize, Option<[R; 3]>)> = None;
-        self.traverse(ray, counts, |prim_index, prim| {
-            match prim {
-                Primitive::Sphere(s) => {
-                    if let Some(t) = s.intersect(ray.origin, ray.dir, best_t) {
-                        best_t = t;
-                        best = Some((prim_index, None));
-                    }
+        self.traverse(ray, counts, |leaf| {
+            let (first, hits) = self.leaf_triangles(leaf, ray, best_t);
+            // The nearest lane; the lowest on a tie, as testing them in order would keep.
+            for l in 0..MAX_LEAF {
+                if hits.t[l] < best_t {
+                    best_t = hits.t[l];
+                    best = Some((first + l, Some(hits.b.map(|b| b[l]))));
                 }
-                Primitive::Triangle(tri) => {
-                    if let Some(h) = tri.intersect(ray, best_t) {
-                        best_t = h.t;
-                        best = Some((prim_index, Some(h.b)));
-                    }
+            }
+            for (i, s) in self.leaf_spheres(leaf) {
+                if let Some(t) = s.intersect(ray.origin, ray.dir, best_t) {
+                    best_t = t;
+                    best = Some((i, None));
                 }
             }
             (false, best_t)
@@ -216,14 +248,16 @@ impl<R: Real> Bvh<R> {
         &self.primitives
     }
 
-    /// Whether anything lies on the ray in `(0, t_max)`.
+    /// Whether anything lies on the ray in `(0, t_max)`; the traversal stops at the first leaf
+    /// holding a blocker.
     pub fn any_hit(&self, ray: &TraceRay<R>, t_max: R, counts: &mut TraversalCounts) -> bool {
         let mut found = false;
-        self.traverse(ray, counts, |_, prim| {
-            found = match prim {
-                Primitive::Sphere(s) => s.intersect(ray.origin, ray.dir, t_max).is_some(),
-                Primitive::Triangle(tri) => tri.intersect(ray, t_max).is_some(),
-            };
+        self.traverse(ray, counts, |leaf| {
+            let (_, hits) = self.leaf_triangles(leaf, ray, t_max);
+            found = hits.t.iter().any(|&t| t < t_max)
+                || self
+                    .leaf_spheres(leaf)
+                    .any(|(_, s)| s.intersect(ray.origin, ray.dir, t_max).is_some());
             (found, t_max)
         });
         found
@@ -235,227 +269,119 @@ impl<R: Real> Bvh<R> {
     pub(crate) fn count_hits(&self, ray: &TraceRay<R>) -> usize {
         let mut n = 0;
         let mut counts = TraversalCounts::default();
-        self.traverse(ray, &mut counts, |_, prim| {
-            n += match prim {
-                Primitive::Sphere(s) => s.intersect(ray.origin, ray.dir, R::INFINITY).is_some(),
-                Primitive::Triangle(t) => t.intersect(ray, R::INFINITY).is_some(),
-            } as usize;
+        self.traverse(ray, &mut counts, |leaf| {
+            let (_, hits) = self.leaf_triangles(leaf, ray, R::INFINITY);
+            n += hits.t.iter().filter(|&&t| t < R::INFINITY).count();
+            n += self
+                .leaf_spheres(leaf)
+                .filter(|(_, s)| s.intersect(ray.origin, ray.dir, R::INFINITY).is_some())
+                .count();
             (false, R::INFINITY)
         });
         n
     }
 
-    /// Visit the leaves the ray reaches, nearest box first, calling `visit(index, primitive)`
-    /// for each primitive; `visit` returns (stop, the new distance limit). Both children's boxes
-    /// are tested at their parent, so only boxes the ray enters go on the stack, with their entry
-    /// distance: a box entered beyond the closest hit so far is skipped when popped.
-    #[inline]
+    /// The leaf's first primitive index and its triangles' lane hits in `(0, t_max)` (all
+    /// misses when it has none).
+    #[inline(always)]
+    fn leaf_triangles(
+        &self,
+        leaf: usize,
+        ray: &TraceRay<R>,
+        t_max: R,
+    ) -> (usize, LaneHits<R, MAX_LEAF>) {
+        let Leaf {
+            first, triangles, ..
+        } = self.leaves[leaf];
+        let hits = if triangles > 0 {
+            intersect_lanes(&self.packs[leaf], ray, t_max)
+        } else {
+            LaneHits {
+                t: [R::INFINITY; MAX_LEAF],
+                b: [[R::ZERO; MAX_LEAF]; 3],
+            }
+        };
+        (first as usize, hits)
+    }
+
+    /// The leaf's spheres with their primitive indices.
+    #[inline(always)]
+    fn leaf_spheres(&self, leaf: usize) -> impl Iterator<Item = (usize, &SphereGeom<R>)> {
+        let Leaf {
+            first,
+            triangles,
+            spheres,
+        } = self.leaves[leaf];
+        let start = first as usize + triangles as usize;
+        (start..start + spheres as usize).filter_map(|i| match &self.primitives[i] {
+            Primitive::Sphere(s) => Some((i, s)),
+            Primitive::Triangle(_) => None,
+        })
+    }
+
+    /// Visit the leaves the ray reaches, nearest box first, calling `visit(leaf)`, which returns
+    /// (stop, the new distance limit). All children's boxes are tested at their parent in one
+    /// go, and only the ones the ray enters go on the stack, farthest first, with their entry
+    /// distance: an entry beyond the closest hit so far is skipped when popped.
+    #[inline(always)]
     fn traverse(
         &self,
         ray: &TraceRay<R>,
         counts: &mut TraversalCounts,
-        mut visit: impl FnMut(usize, &Primitive<R>) -> (bool, R),
+        mut visit: impl FnMut(usize) -> (bool, R),
     ) {
-        let Some(root) = self.nodes.first() else {
-            return;
-        };
-        let mut t_limit = R::INFINITY;
-        counts.node_tests += 1;
-        if root.bounds.hit(ray, t_limit).is_none() {
+        if self.nodes.is_empty() {
             return;
         }
-        let mut stack = [(0u32, R::ZERO); 2 * MAX_SAH_DEPTH];
-        let mut top = 0usize;
+        let slab = SlabRay::new(ray);
+        let mut t_limit = R::INFINITY;
+        // Not zeroed per ray (1.6 KB for f32): only what is pushed is ever read.
+        let mut stack = ArrayVec::<(u32, R), STACK>::new();
         let mut current = 0usize;
         loop {
             let node = &self.nodes[current];
-            if node.count > 0 {
-                let first = node.offset as usize;
-                for i in first..first + node.count as usize {
-                    counts.primitive_tests += 1;
-                    let (stop, limit) = visit(i, &self.primitives[i]);
-                    if stop {
-                        return;
+            counts.node_tests += node.children();
+            let t = node.hit(&slab, t_limit);
+            // The entered children, sorted farthest first (insertion sort of at most W).
+            let mut entered = [(0u32, R::ZERO); W];
+            let mut n = 0;
+            for (&t, &child) in t.iter().zip(&node.child) {
+                if t < R::INFINITY {
+                    let mut j = n;
+                    while j > 0 && entered[j - 1].1 < t {
+                        entered[j] = entered[j - 1];
+                        j -= 1;
                     }
-                    t_limit = limit;
-                }
-            } else {
-                let (a, b) = (current + 1, node.offset as usize);
-                counts.node_tests += 2;
-                let ta = self.nodes[a].bounds.hit(ray, t_limit);
-                let tb = self.nodes[b].bounds.hit(ray, t_limit);
-                match (ta, tb) {
-                    (Some(ta), Some(tb)) => {
-                        let (near, far, t_far) = if ta <= tb { (a, b, tb) } else { (b, a, ta) };
-                        stack[top] = (far as u32, t_far);
-                        top += 1;
-                        current = near;
-                        continue;
-                    }
-                    (Some(_), None) => {
-                        current = a;
-                        continue;
-                    }
-                    (None, Some(_)) => {
-                        current = b;
-                        continue;
-                    }
-                    (None, None) => {}
+                    entered[j] = (child, t);
+                    n += 1;
                 }
             }
-            // Pop the nearest pending box that still starts before the closest hit.
+            // Cannot overflow: STACK bounds what the tree's depth lets pile up.
+            stack.extend(entered[..n].iter().copied());
+            // Pop the nearest pending entry that still starts before the closest hit; leaves
+            // are tested as they come off, until a node is reached.
             loop {
-                if top == 0 {
+                let Some((code, t_enter)) = stack.pop() else {
                     return;
+                };
+                if t_enter > t_limit {
+                    continue;
                 }
-                top -= 1;
-                let (index, t_enter) = stack[top];
-                if t_enter <= t_limit {
-                    current = index as usize;
+                if code & LEAF == 0 {
+                    current = code as usize;
                     break;
                 }
+                let leaf = (code & !LEAF) as usize;
+                let l = &self.leaves[leaf];
+                counts.primitive_tests += u64::from(l.triangles) + u64::from(l.spheres);
+                let (stop, limit) = visit(leaf);
+                if stop {
+                    return;
+                }
+                t_limit = limit;
             }
         }
     }
-}
-
-impl<R: Real> BuildItem<R> {
-    fn new(prim: Primitive<R>) -> BuildItem<R> {
-        let bounds = prim.bounds();
-        BuildItem {
-            bounds,
-            centroid: bounds.centroid(),
-            prim,
-        }
-    }
-}
-
-/// Build the subtree over `items`, which sit at `base` in the whole primitive array and are
-/// reordered in place into leaf order, appending its nodes depth-first (its root first).
-fn build_node<R: Real>(
-    items: &mut [BuildItem<R>],
-    base: usize,
-    depth: usize,
-    nodes: &mut Vec<Node<R>>,
-) {
-    let bounds = items.iter().fold(Bounds::EMPTY, |b, i| b.union(i.bounds));
-    let index = nodes.len();
-    nodes.push(Node {
-        bounds,
-        offset: base as u32,
-        count: items.len() as u16,
-        axis: 0,
-    });
-    if items.len() <= 1 {
-        return;
-    }
-    // Past MAX_SAH_DEPTH, halve by order: the depth stays below the traversal stack's size.
-    let split = if depth < MAX_SAH_DEPTH {
-        sah_split(items, &bounds)
-    } else {
-        None
-    };
-    let Some((axis, mid)) = split else {
-        if items.len() <= MAX_LEAF {
-            return;
-        }
-        // No useful split (coincident centroids): halve by order to keep leaves small.
-        let mid = items.len() / 2;
-        finish_interior(items, base, depth, nodes, index, (0, mid));
-        return;
-    };
-    finish_interior(items, base, depth, nodes, index, (axis, mid));
-}
-
-/// Turn node `index` into an interior node split at `mid` and build both children.
-fn finish_interior<R: Real>(
-    items: &mut [BuildItem<R>],
-    base: usize,
-    depth: usize,
-    nodes: &mut Vec<Node<R>>,
-    index: usize,
-    (axis, mid): (usize, usize),
-) {
-    nodes[index].count = 0;
-    nodes[index].axis = axis as u8;
-    let (left, right) = items.split_at_mut(mid);
-    build_node(left, base, depth + 1, nodes);
-    nodes[index].offset = nodes.len() as u32;
-    build_node(right, base + mid, depth + 1, nodes);
-}
-
-/// Choose (axis, split index) by the binned SAH, partitioning `items` in place; `None` when a
-/// leaf is cheaper or the centroids do not spread.
-fn sah_split<R: Real>(items: &mut [BuildItem<R>], bounds: &Bounds<R>) -> Option<(usize, usize)> {
-    let cb = items
-        .iter()
-        .fold(Bounds::<R>::EMPTY, |b, i| b.with_point(i.centroid));
-    let extent = (cb.max - cb.min).to_dvec3();
-    let cb_min = cb.min.to_dvec3();
-    let axis = if extent.x >= extent.y && extent.x >= extent.z {
-        0
-    } else if extent.y >= extent.z {
-        1
-    } else {
-        2
-    };
-    if extent[axis] <= 0.0 {
-        return None;
-    }
-    let bin_of = |c: R::V| {
-        let f = (c.to_array()[axis].to_f64() - cb_min[axis]) / extent[axis];
-        ((f * BINS as f64) as usize).min(BINS - 1)
-    };
-    let mut bin_bounds = [Bounds::EMPTY; BINS];
-    let mut bin_counts = [0usize; BINS];
-    for it in items.iter() {
-        let b = bin_of(it.centroid);
-        bin_bounds[b] = bin_bounds[b].union(it.bounds);
-        bin_counts[b] += 1;
-    }
-    // Sweep: cost of splitting after bin k.
-    let mut right_area = [0.0; BINS];
-    let mut right_count = [0usize; BINS];
-    let (mut acc_b, mut acc_n) = (Bounds::EMPTY, 0);
-    for k in (1..BINS).rev() {
-        acc_b = acc_b.union(bin_bounds[k]);
-        acc_n += bin_counts[k];
-        right_area[k] = acc_b.area();
-        right_count[k] = acc_n;
-    }
-    let (mut best_cost, mut best_k) = (f64::INFINITY, 0);
-    let (mut left_b, mut left_n) = (Bounds::EMPTY, 0);
-    for k in 1..BINS {
-        left_b = left_b.union(bin_bounds[k - 1]);
-        left_n += bin_counts[k - 1];
-        if left_n == 0 || right_count[k] == 0 {
-            continue;
-        }
-        let cost = left_b.area() * left_n as f64 + right_area[k] * right_count[k] as f64;
-        if cost < best_cost {
-            best_cost = cost;
-            best_k = k;
-        }
-    }
-    let area = bounds.area();
-    let leaf_cost = items.len() as f64;
-    let split_cost = if area > 0.0 {
-        TRAVERSAL_COST + best_cost / area
-    } else {
-        f64::INFINITY
-    };
-    if best_k == 0 || (items.len() <= MAX_LEAF && split_cost >= leaf_cost) {
-        return None;
-    }
-    // Partition: bins below best_k first.
-    let mut mid = 0;
-    for i in 0..items.len() {
-        if bin_of(items[i].centroid) < best_k {
-            items.swap(i, mid);
-            mid += 1;
-        }
-    }
-    Some((axis, mid))
 }
 
 #[cfg(test)]
@@ -540,8 +466,10 @@ mod tests {
     }
 
     #[test]
-    fn f32_nodes_are_32_bytes_and_half_the_memory() {
-        assert_eq!(std::mem::size_of::<Node<f32>>(), 32);
+    fn f32_layout_sizes_and_memory_below_f64() {
+        // Four child boxes (96 bytes) and four child codes; four triangles' vertices.
+        assert_eq!(std::mem::size_of::<WideNode<f32>>(), 112);
+        assert_eq!(std::mem::size_of::<TriangleLanes<f32, MAX_LEAF>>(), 144);
         let mesh = crate::trace::generate::Mesh::icosphere(3);
         let tris = |f: &[u32; 3]| f.map(|i| mesh.vertices[i as usize]);
         let f32s: Vec<Primitive<f32>> = mesh
@@ -607,5 +535,73 @@ mod tests {
                 assert_eq!(hit.t, 1.0);
             }
         }
+    }
+
+    /// 64 small triangles stacked along +z (z = 1..=64), across the axis: what each query
+    /// tests, counted exactly. Full leaves of four, a root of four nodes of four leaves.
+    #[test]
+    fn traversal_counts_are_exact_and_any_hit_exits_early() {
+        let prims: Vec<Primitive<f64>> = (1..=64)
+            .map(|z| {
+                let z = f64::from(z);
+                Primitive::Triangle(TriangleGeom {
+                    p: [
+                        DVec3::new(-1.0, -1.0, z),
+                        DVec3::new(1.0, -1.0, z),
+                        DVec3::new(0.0, 1.0, z),
+                    ],
+                    n: None,
+                    material: z as u32,
+                })
+            })
+            .collect();
+        let bvh = Bvh::from_primitives(prims);
+        assert_eq!((bvh.node_count(), bvh.leaves.len()), (5, 16));
+        let ray = TraceRay::new(DVec3::ZERO, DVec3::Z);
+        let mut c = TraversalCounts::default();
+        let hit = bvh.closest_hit(&ray, f64::INFINITY, &mut c).unwrap();
+        assert_eq!((hit.t, hit.material), (1.0, 1));
+        // The root's 4 boxes, then the nearest child's 4; one leaf of 4 triangles; every other
+        // box starts beyond t = 1 and is dropped unopened.
+        assert_eq!(
+            c,
+            TraversalCounts {
+                node_tests: 8,
+                primitive_tests: 4
+            }
+        );
+        let mut c = TraversalCounts::default();
+        assert!(bvh.any_hit(&ray, f64::INFINITY, &mut c));
+        assert_eq!(
+            c,
+            TraversalCounts {
+                node_tests: 8,
+                primitive_tests: 4
+            }
+        );
+        // A shadow ray from the far side stops at its first blocker too.
+        let back = TraceRay::new(DVec3::new(0.0, 0.0, 100.0), -DVec3::Z);
+        let mut c = TraversalCounts::default();
+        assert!(bvh.any_hit(&back, 99.5, &mut c));
+        assert_eq!(
+            c,
+            TraversalCounts {
+                node_tests: 8,
+                primitive_tests: 4
+            }
+        );
+        // Counting every hit opens everything: 4 + 16 boxes, all 64 triangles.
+        assert_eq!(bvh.count_hits(&ray), 64);
+        // Missing beside the stack: the root's boxes only.
+        let mut c = TraversalCounts::default();
+        let miss = TraceRay::new(DVec3::new(5.0, 0.0, 0.0), DVec3::Z);
+        assert!(bvh.closest_hit(&miss, f64::INFINITY, &mut c).is_none());
+        assert_eq!(
+            c,
+            TraversalCounts {
+                node_tests: 4,
+                primitive_tests: 0
+            }
+        );
     }
 }
