@@ -134,6 +134,10 @@ pub fn intersect_lanes<R: Real, const N: usize>(
         t: [R::INFINITY; N],
         b: [[zero; N]; 3],
     };
+    // Edge functions first: most packs a ray reaches have no lane inside all three edges, and
+    // then the rest (distance, error bound) is skipped.
+    let mut e = [[zero; N]; 3];
+    let mut inside = [false; N];
     for l in 0..N {
         let e0 = qx[1][l] * qy[2][l] - qy[1][l] * qx[2][l];
         let e1 = qx[2][l] * qy[0][l] - qy[2][l] * qx[0][l];
@@ -141,6 +145,16 @@ pub fn intersect_lanes<R: Real, const N: usize>(
         // Non-short-circuit `&`/`|` so the lanes stay branch-free.
         let mixed =
             ((e0 < zero) | (e1 < zero) | (e2 < zero)) & ((e0 > zero) | (e1 > zero) | (e2 > zero));
+        inside[l] = !mixed & (e0 + e1 + e2 != zero);
+        e[0][l] = e0;
+        e[1][l] = e1;
+        e[2][l] = e2;
+    }
+    if !inside.contains(&true) {
+        return out;
+    }
+    for l in 0..N {
+        let (e0, e1, e2) = (e[0][l], e[1][l], e[2][l]);
         let det = e0 + e1 + e2;
         let z = [qz[0][l] * sz, qz[1][l] * sz, qz[2][l] * sz];
         let t_scaled = e0 * z[0] + e1 * z[1] + e2 * z[2];
@@ -160,7 +174,7 @@ pub fn intersect_lanes<R: Real, const N: usize>(
         let max_e = max3(e0, e1, e2);
         let delta_t =
             three * (gamma3 * max_e * max_zt + delta_e * max_zt + delta_z * max_e) * inv_det.abs();
-        let miss = mixed | (det == zero) | behind_neg | behind_pos | (t <= delta_t) | (t >= t_max);
+        let miss = !inside[l] | behind_neg | behind_pos | (t <= delta_t) | (t >= t_max);
         if !miss {
             out.t[l] = t;
         }
