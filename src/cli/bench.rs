@@ -14,6 +14,7 @@ use toolkit::pattern::photo_like;
 use toolkit::resample::{Colorspace, Filter, RotateOptions, rotate};
 
 use super::common::{InputOptions, print_json};
+use super::resize::PrecisionArg;
 
 mod trace;
 
@@ -54,6 +55,9 @@ struct RotateArgs {
     /// Filter the stored sRGB values instead of linear light.
     #[arg(long)]
     srgb: bool,
+    /// Arithmetic of the filtered path.
+    #[arg(long, value_enum, default_value_t = PrecisionArg::Fixed)]
+    precision: PrecisionArg,
     /// Timed runs (the median is reported).
     #[arg(long, value_name = "N", default_value_t = 9)]
     repeat: usize,
@@ -208,6 +212,7 @@ fn run_rotate(args: RotateArgs) -> anyhow::Result<ExitCode> {
         } else {
             Colorspace::Linear
         },
+        precision: args.precision.into(),
         ..RotateOptions::new(args.degrees)
     };
     let pool = pool(args.threads)?;
@@ -227,6 +232,7 @@ fn run_rotate(args: RotateArgs) -> anyhow::Result<ExitCode> {
         "degrees": args.degrees,
         "filter": args.filter.to_string(),
         "colorspace": if args.srgb { "srgb" } else { "linear" },
+        "precision": format!("{:?}", args.precision).to_lowercase(),
         "threads": pool.current_num_threads(),
         "repeat": args.repeat,
         "mpixel_per_s": pixels / timing.median_ms / 1e3,
@@ -236,10 +242,11 @@ fn run_rotate(args: RotateArgs) -> anyhow::Result<ExitCode> {
         print_json(&report)?;
     } else {
         println!(
-            "rotate {} by {}° with {} to {}x{}, threads {}: median {:.2} ms, min {:.2} ms, max {:.2} ms over {} runs",
+            "rotate {} by {}° with {} ({:?}) to {}x{}, threads {}: median {:.2} ms, min {:.2} ms, max {:.2} ms over {} runs",
             args.image,
             args.degrees,
             args.filter,
+            args.precision,
             out.width(),
             out.height(),
             pool.current_num_threads(),

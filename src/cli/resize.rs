@@ -86,12 +86,22 @@ enum ColorspaceArg {
     Srgb,
 }
 
+/// `--precision` of the resampling subcommands.
 #[derive(Debug, Clone, Copy, ValueEnum)]
-enum PrecisionArg {
+pub enum PrecisionArg {
     /// 14-bit fixed point: several times faster, within one level of f32.
     Fixed,
     /// f32 samples and weights, exactly rounded.
     Float,
+}
+
+impl From<PrecisionArg> for Precision {
+    fn from(p: PrecisionArg) -> Precision {
+        match p {
+            PrecisionArg::Fixed => Precision::Fixed,
+            PrecisionArg::Float => Precision::Float,
+        }
+    }
 }
 
 fn parse_pixels(s: &str) -> Result<u32, String> {
@@ -141,10 +151,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             ColorspaceArg::Linear => Colorspace::Linear,
             ColorspaceArg::Srgb => Colorspace::Srgb,
         },
-        precision: match args.precision {
-            PrecisionArg::Fixed => Precision::Fixed,
-            PrecisionArg::Float => Precision::Float,
-        },
+        precision: args.precision.into(),
     };
     let out = resample::resize(&img, &opts)?;
     args.output.write(&out, &args.out)?;

@@ -7,6 +7,7 @@ use toolkit::resample::{self, Background, Canvas, Colorspace, Filter, RotateOpti
 
 use super::common::{InputOptions, OutputOptions};
 use super::filters::parse_filter;
+use super::resize::PrecisionArg;
 
 /// Arguments of `toolkit rotate`.
 #[derive(Debug, clap::Args)]
@@ -41,6 +42,10 @@ pub struct Args {
     /// Filter linear light (`linear`, physically right) or the stored sRGB values (`srgb`).
     #[arg(long, value_name = "SPACE", default_value = "linear", value_parser = parse_colorspace)]
     colorspace: Colorspace,
+    /// Arithmetic for 8-bit grey and RGB images onto an opaque background (others always use
+    /// f32).
+    #[arg(long, value_enum, default_value_t = PrecisionArg::Fixed)]
+    precision: PrecisionArg,
     #[command(flatten)]
     input_options: InputOptions,
     #[command(flatten)]
@@ -74,6 +79,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         background: args.background,
         filter: args.filter,
         colorspace: args.colorspace,
+        precision: args.precision.into(),
         max_pixels: args.input_options.max_pixels,
     };
     let out = resample::rotate(&img, &opts)?;

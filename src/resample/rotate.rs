@@ -30,6 +30,7 @@
 //! rounded down when the sizes differ by an odd number.
 
 mod canvas;
+mod fixed;
 mod footprint;
 mod plan;
 mod warp;
@@ -41,6 +42,7 @@ use std::str::FromStr;
 use image::DynamicImage;
 
 use super::filter::Filter;
+use super::resize::Precision;
 use super::transfer::Colorspace;
 
 /// The filter used when none is chosen (see the module docs).
@@ -140,6 +142,9 @@ pub struct RotateOptions {
     pub filter: Option<Filter>,
     /// Filter linear light (default) or the stored sRGB values.
     pub colorspace: Colorspace,
+    /// The arithmetic of 8-bit grey and RGB images onto an opaque background (others are always
+    /// filtered in f32): fixed point by default, within one level of f32.
+    pub precision: Precision,
     /// Refuse outputs with more pixels than this (an expanded thin strip at 45° is huge).
     pub max_pixels: u64,
 }
@@ -154,6 +159,7 @@ impl RotateOptions {
             background: None,
             filter: None,
             colorspace: Colorspace::Linear,
+            precision: Precision::Fixed,
             max_pixels: crate::io::DEFAULT_MAX_PIXELS,
         }
     }
@@ -281,7 +287,11 @@ pub fn rotate(img: &DynamicImage, opts: &RotateOptions) -> Result<DynamicImage, 
         Some(q) => canvas::quarter_turns(&img, q, size, background),
         None => {
             let plan = plan::Plan::new(&img, reduced, size);
-            warp::warp(&img, &plan, filter, background, opts.colorspace)
+            let fixed = match opts.precision {
+                Precision::Fixed => fixed::warp(&img, &plan, filter, background, opts.colorspace),
+                Precision::Float => None,
+            };
+            fixed.unwrap_or_else(|| warp::warp(&img, &plan, filter, background, opts.colorspace))
         }
     })
 }

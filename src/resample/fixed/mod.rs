@@ -13,6 +13,8 @@
 //! pass reduces each output's register to its channels), so shrinking filters columns first.
 
 mod avx512;
+mod avx512_footprint;
+pub(crate) mod footprint;
 mod kernel;
 mod table;
 
@@ -22,8 +24,10 @@ use super::pipeline::{Passes, task_rows};
 use super::ring::Ring;
 use super::transfer::Colorspace;
 use super::weights::AxisWeights;
+pub(crate) use kernel::decode;
 use kernel::{Horizontal, PAD, Vertical};
-use table::{Codec8, FixedAxis};
+use table::FixedAxis;
+pub(crate) use table::{Codec8, ONE, quantize};
 
 /// The most taps an output may have for the fixed-point path. Each weight is within `2^-14`
 /// of its exact value, so an output's error is at most `taps · 2^-14` of full scale: 64 taps

@@ -16,7 +16,7 @@
 use std::sync::OnceLock;
 
 use super::super::transfer::Colorspace;
-use super::super::weights::{AxisWeights, Taps, give_residue};
+use super::super::weights::{AxisWeights, give_residue};
 use crate::color::srgb;
 
 /// Fraction bits of the weights: the weights of an output sum to `ONE`.
@@ -45,7 +45,7 @@ impl FixedAxis {
         };
         for taps in table.iter() {
             fixed.firsts.push(taps.first);
-            fixed.weights.extend(quantize(taps));
+            fixed.weights.extend(quantize(taps.weights));
             fixed.offsets.push(fixed.weights.len());
         }
         fixed
@@ -70,13 +70,12 @@ impl FixedAxis {
     }
 }
 
-/// `taps`' weights as integers summing to [`ONE`]: `floor(w · 2^14)`, plus one for the largest
-/// remainders until the sum is reached (ties to the lower index). The f32 weights are multiples
-/// of `2^-24` summing to exactly 1, so the residue is an integer smaller than the number of
-/// weights with a remainder, and a zero weight stays zero.
-fn quantize(taps: Taps<'_>) -> Vec<i16> {
-    let exact: Vec<f64> = taps
-        .weights
+/// `weights` (summing to exactly 1) as integers summing to [`ONE`]: `floor(w · 2^14)`, plus
+/// one for the largest remainders until the sum is reached (ties to the lower index). The f32
+/// weights are multiples of `2^-24` summing to exactly 1, so the residue is an integer smaller
+/// than the number of weights with a remainder, and a zero weight stays zero.
+pub(crate) fn quantize(weights: &[f32]) -> Vec<i16> {
+    let exact: Vec<f64> = weights
         .iter()
         .map(|&w| f64::from(w) * f64::from(ONE))
         .collect();
@@ -157,8 +156,14 @@ impl Codec8 {
     /// The stored level of working values `src` into `out`, clamped to `0..=255`.
     pub(crate) fn encode_row(&self, src: &[i16], out: &mut [u8]) {
         for (o, &v) in out.iter_mut().zip(src) {
-            *o = self.encode[v.clamp(0, ENCODE_MAX) as usize];
+            *o = self.encode(i32::from(v));
         }
+    }
+
+    /// The stored level of the working value `v`, clamped to `0..=255`.
+    #[inline(always)]
+    pub(crate) fn encode(&self, v: i32) -> u8 {
+        self.encode[v.clamp(0, i32::from(ENCODE_MAX)) as usize]
     }
 }
 

@@ -83,8 +83,7 @@ impl Plan {
     }
 
     /// The source pixels that the `taps`-wide footprints of the output pixels `cols × rows` can
-    /// read, within a `(width, height)` source: the bounding box of the block's four corner
-    /// points, grown by the footprint's reach and a pixel for rounding.
+    /// read, within a `(width, height)` source: [`Plan::bounds`] clipped to the source.
     pub(crate) fn reach(
         &self,
         cols: &Range<usize>,
@@ -92,6 +91,23 @@ impl Plan {
         taps: usize,
         (width, height): (usize, usize),
     ) -> (Range<usize>, Range<usize>) {
+        let (xs, ys) = self.bounds(cols, rows, taps);
+        let clip = |r: Range<i64>, len: usize| {
+            let start = r.start.clamp(0, len as i64) as usize;
+            start..(r.end.clamp(0, len as i64) as usize).max(start)
+        };
+        (clip(xs, width), clip(ys, height))
+    }
+
+    /// The pixel positions, inside the source or not, that the `taps`-wide footprints of the
+    /// output pixels `cols × rows` can read: the bounding box of the block's four corner points,
+    /// grown by the footprint's reach and a pixel for rounding.
+    pub(crate) fn bounds(
+        &self,
+        cols: &Range<usize>,
+        rows: &Range<usize>,
+        taps: usize,
+    ) -> (Range<i64>, Range<i64>) {
         let corners = [
             (cols.start, rows.start),
             (cols.end - 1, rows.start),
@@ -106,11 +122,7 @@ impl Plan {
             hi = (hi.0.max(tx), hi.1.max(ty));
         }
         let half = (taps / 2) as f64;
-        let clip = |lo: f64, hi: f64, len: usize| {
-            let start = (lo.floor() - half).clamp(0.0, len as f64) as usize;
-            let end = (hi.floor() + half + 2.0).clamp(0.0, len as f64) as usize;
-            start..end.max(start)
-        };
-        (clip(lo.0, hi.0, width), clip(lo.1, hi.1, height))
+        let grow = |lo: f64, hi: f64| (lo.floor() - half) as i64..(hi.floor() + half + 2.0) as i64;
+        (grow(lo.0, hi.0), grow(lo.1, hi.1))
     }
 }

@@ -39,12 +39,12 @@ use super::footprint::{Fixed, PhaseTable, clipped, inside, mul_add, taps_per_axi
 use super::plan::Plan;
 
 /// Output rows per parallel task, sampled together block by block.
-const BAND: usize = 64;
+pub(super) const BAND: usize = 64;
 /// Output columns per block: a 64×64 block at 30° with Lanczos 3 reads a source patch of about
 /// 95×95 pixels, 140 KiB of 4-lane floats, which stays in the second-level cache while the
 /// footprint's rows pass through the first; larger blocks decode less overlap (2.2 times the
 /// source at 30°, 2.6 for 32×32 blocks) but leave the cache.
-const BLOCK: usize = 64;
+pub(super) const BLOCK: usize = 64;
 
 /// Rotate `img` along `plan` with `filter` (at most [`super::footprint::MAX_TAPS`] taps), over
 /// `background`. The output has the input's layout, plus alpha if the background is not opaque.
