@@ -7,7 +7,8 @@
 //! sample (`vpunpcklwd`/`vpunpckhwd`: the even and the odd pixels), and one `vpdpwssd` each
 //! applies the two vertical taps. The column sums are rounded and paired as pixels `(2k, 2k + 1)`
 //! in each 32-bit lane by one shift and one blend, one more `vpdpwssd` applies the horizontal
-//! weights (spread to that pairing by one `vpermw`), and three additions reduce the four pairs.
+//! weights (spread to that pairing by one `vpermw`), three additions reduce the four pairs, and
+//! the background blend and clamp are six 128-bit operations.
 
 #![allow(unsafe_code)]
 
@@ -23,6 +24,7 @@ pub(super) fn footprints<const N: usize>(
     patch: Pixels<'_>,
     table: &[Weights],
     spots: &[Spot],
+    background: [i32; LANES],
     out: &mut [[i32; LANES]],
 ) {
     assert!(super::kernel::vectorised());
@@ -32,7 +34,7 @@ pub(super) fn footprints<const N: usize>(
     // SAFETY: the features were checked; every footprint's loads and every phase lie inside
     // the slices (asserted).
     unsafe {
-        footprints_avx512::<N>(patch, table, spots, out)
+        footprints_avx512::<N>(patch, table, spots, background, out)
     }
 }
 
@@ -68,6 +70,7 @@ unsafe fn footprints_avx512<const N: usize>(
     patch: Pixels<'_>,
     table: &[Weights],
     spots: &[Spot],
+    background: [i32; LANES],
     out: &mut [[i32; LANES]],
 ) {
     let base = patch.pixels().as_ptr().cast::<i16>();
@@ -78,6 +81,8 @@ unsafe fn footprints_avx512<const N: usize>(
     unsafe {
         let spread = _mm512_loadu_si512(SPREAD.as_ptr().cast());
         let round = _mm512_set1_epi32(1 << (SHIFT - 1));
+        let (zero, one) = (_mm_setzero_si128(), _mm_set1_epi32(1 << SHIFT));
+        let background = _mm_loadu_si128(background.as_ptr().cast());
         for (spot, out) in spots.iter().zip(out) {
             let wx = table.as_ptr().add(usize::from(spot.phase_x));
             let wy = table.as_ptr().add(usize::from(spot.phase_y)).cast::<i32>();
@@ -110,10 +115,16 @@ unsafe fn footprints_avx512<const N: usize>(
                 _mm256_castsi256_si128(half),
                 _mm256_extracti128_si256::<1>(half),
             );
-            let lanes = _mm_srai_epi32::<{ SHIFT as i32 }>(_mm_add_epi32(
-                quarter,
-                _mm512_castsi512_si128(round),
+            let half = _mm512_castsi512_si128(round);
+            let lanes = _mm_srai_epi32::<{ SHIFT as i32 }>(_mm_add_epi32(quarter, half));
+            // Over the background by the coverage (lane 3), then clamped.
+            let coverage = _mm_shuffle_epi32::<0xFF>(lanes);
+            let under = _mm_min_epi32(_mm_max_epi32(_mm_sub_epi32(one, coverage), zero), one);
+            let fill = _mm_srai_epi32::<{ SHIFT as i32 }>(_mm_add_epi32(
+                _mm_mullo_epi32(under, background),
+                half,
             ));
+            let lanes = _mm_min_epi32(_mm_max_epi32(_mm_add_epi32(lanes, fill), zero), one);
             _mm_storeu_si128(out.as_mut_ptr().cast(), lanes);
         }
     }

@@ -70,7 +70,9 @@ pub(crate) struct Spot {
 }
 
 /// The `N`-tap footprints at `spots` of `patch` into `out` (one per spot, the lanes in the
-/// patch's units of `2^14`), with `table`'s weights.
+/// patch's units of `2^14`), with `table`'s weights, composited over `background` by the last
+/// lane, the coverage: `v + (2^14 − coverage) · background / 2^14`, coverage clamped to
+/// `0..=2^14`, and every lane then clamped to `0..=2^14` (the encoding table's range).
 ///
 /// # Panics
 ///
@@ -81,6 +83,7 @@ pub(crate) fn footprints<const N: usize>(
     patch: Pixels<'_>,
     table: &[Weights],
     spots: &[Spot],
+    background: [i32; LANES],
     out: &mut [[i32; LANES]],
 ) {
     assert!(
@@ -90,10 +93,10 @@ pub(crate) fn footprints<const N: usize>(
     assert_eq!(spots.len(), out.len(), "one output per spot");
     // Each form checks the bounds once (the vector form must, before its unchecked loads).
     if vectorised() {
-        avx512_footprint::footprints::<N>(patch, table, spots, out);
+        avx512_footprint::footprints::<N>(patch, table, spots, background, out);
     } else {
         assert!(fits::<N>(patch, table, spots), "{OUTSIDE}");
-        footprints_reference::<N>(patch, table, spots, out);
+        footprints_reference::<N>(patch, table, spots, background, out);
     }
 }
 
@@ -121,6 +124,7 @@ fn footprints_reference<const N: usize>(
     patch: Pixels<'_>,
     table: &[Weights],
     spots: &[Spot],
+    background: [i32; LANES],
     out: &mut [[i32; LANES]],
 ) {
     for (spot, out) in spots.iter().zip(out) {
@@ -138,6 +142,11 @@ fn footprints_reference<const N: usize>(
                 sum += i32::from(w) * i32::from(round(column) as i16);
             }
             *lane = round(sum);
+        }
+        let one = 1 << SHIFT;
+        let under = (one - out[LANES - 1]).clamp(0, one);
+        for (lane, bg) in out.iter_mut().zip(background) {
+            *lane = (*lane + round(under * bg)).clamp(0, one);
         }
     }
 }
@@ -195,8 +204,9 @@ mod tests {
         assert!(spots.len() > width, "some spots");
         let mut fast = vec![[0; LANES]; spots.len()];
         let mut reference = fast.clone();
-        footprints::<N>(patch, &table, &spots, &mut fast);
-        footprints_reference::<N>(patch, &table, &spots, &mut reference);
+        let background = [5000, 100, 1 << SHIFT, 0];
+        footprints::<N>(patch, &table, &spots, background, &mut fast);
+        footprints_reference::<N>(patch, &table, &spots, background, &mut reference);
         assert_eq!(fast, reference, "{N} taps, width {width}");
     }
 
@@ -234,7 +244,13 @@ mod tests {
         };
         let mut out = [[0; LANES]; 2];
         let patch = Pixels::new(&pixels, width);
-        footprints::<6>(patch, &table, &[spot(0, 1), spot(1, 0)], &mut out);
+        footprints::<6>(
+            patch,
+            &table,
+            &[spot(0, 1), spot(1, 0)],
+            [9; LANES],
+            &mut out,
+        );
         // Top-left (1, 1): x between 3 and 4 at y 3, then x 3 at y between 3 and 4.
         assert_eq!(out[0], [1234, 350, 300, 1 << SHIFT]);
         assert_eq!(out[1], [1234, 300, 350, 1 << SHIFT]);
@@ -249,6 +265,13 @@ mod tests {
             ..Spot::default()
         };
         let mut out = [[0; LANES]];
-        footprints::<6>(Pixels::new(&pixels, 8), &[[0; MAX_TAPS]], &[spot], &mut out);
+        let table = [[0; MAX_TAPS]];
+        footprints::<6>(
+            Pixels::new(&pixels, 8),
+            &table,
+            &[spot],
+            [0; LANES],
+            &mut out,
+        );
     }
 }

@@ -94,7 +94,10 @@ fn by_taps<const C: usize>(
         samples,
         src: (width as usize, height as usize),
         codec,
-        background: std::array::from_fn(|c| i32::from(codec.decode.samples[usize::from(rgba[c])])),
+        background: std::array::from_fn(|c| {
+            let level = codec.decode.samples[usize::from(rgba[c])];
+            if c < C { i32::from(level) } else { 0 }
+        }),
         stored: std::array::from_fn(|c| rgba[c]),
     };
     match taps_per_axis(filter) {
@@ -111,8 +114,8 @@ struct Job<'a, const C: usize> {
     samples: &'a [u8],
     src: (usize, usize),
     codec: &'static Codec8,
-    /// The background in working values.
-    background: [i32; C],
+    /// The background in working values, in the lanes of a working pixel (zero coverage).
+    background: [i32; LANES],
     /// The background as stored samples.
     stored: [u8; C],
 }
@@ -196,33 +199,26 @@ impl<const C: usize> Job<'_, C> {
         let back = 1 - (N / 2) as i64;
         let (left, top) = patch.origin;
         spots.clear();
-        for _ in cols.clone() {
+        spots.extend(cols.clone().map(|_| {
             let ((bx, phase_x), (by, phase_y)) = (tx.locate(), ty.locate());
             (tx, ty) = (tx.advance(sx), ty.advance(sy));
             // Inside the patch by `Plan::bounds` (`footprints` asserts it).
             let (x0, y0) = ((bx + back - left) as usize, (by + back - top) as usize);
-            spots.push(Spot {
+            Spot {
                 at: (y0 * patch.width + x0) as u32,
                 phase_x: phase_x as u16,
                 phase_y: phase_y as u16,
-            });
-        }
+            }
+        }));
         sums.resize(spots.len(), [0; LANES]);
-        footprint::footprints::<N>(patch.pixels(), table, spots, sums);
+        footprint::footprints::<N>(patch.pixels(), table, spots, self.background, sums);
         let codec = self.codec;
         for (s, px) in sums
             .iter()
             .zip(row[cols.start * C..cols.end * C].chunks_exact_mut(C))
         {
-            let under = (ONE - s[LANES - 1]).clamp(0, ONE);
-            if under == 0 {
-                for c in 0..C {
-                    px[c] = codec.encode(s[c]);
-                }
-            } else {
-                for c in 0..C {
-                    px[c] = codec.encode(s[c] + (under * self.background[c] + ONE / 2) / ONE);
-                }
+            for c in 0..C {
+                px[c] = codec.encode(s[c]);
             }
         }
     }
