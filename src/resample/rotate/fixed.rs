@@ -30,7 +30,7 @@ use super::super::fixed::footprint::{self, LANES, MAX_TAPS, Pixels, READS, Spot,
 use super::super::fixed::{Codec8, ONE, decode, quantize};
 use super::super::transfer::Colorspace;
 use super::Background;
-use super::footprint::{Fixed, PHASES, PhaseTable, taps_per_axis};
+use super::footprint::{PHASES, PhaseTable, taps_per_axis};
 use super::plan::Plan;
 use super::warp::{BAND, BLOCK};
 
@@ -190,18 +190,12 @@ impl<const C: usize> Job<'_, C> {
         row: &mut [u8],
     ) {
         let Scratch { patch, spots, sums } = scratch;
-        let plan = self.plan;
-        let (ax, ay) = plan.row_start(y);
-        let first = cols.start as f64;
-        let mut tx = Fixed::position(ax + first * plan.step_x.0);
-        let mut ty = Fixed::position(ay + first * plan.step_x.1);
-        let (sx, sy) = (Fixed::step(plan.step_x.0), Fixed::step(plan.step_x.1));
+        let mut walk = self.plan.walk(y, cols.start);
         let back = 1 - (N / 2) as i64;
         let (left, top) = patch.origin;
         spots.clear();
         spots.extend(cols.clone().map(|_| {
-            let ((bx, phase_x), (by, phase_y)) = (tx.locate(), ty.locate());
-            (tx, ty) = (tx.advance(sx), ty.advance(sy));
+            let ((bx, phase_x), (by, phase_y)) = walk.next_point();
             // Inside the patch by `Plan::bounds` (`footprints` asserts it).
             let (x0, y0) = ((bx + back - left) as usize, (by + back - top) as usize);
             Spot {

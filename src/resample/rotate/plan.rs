@@ -11,6 +11,8 @@ use std::ops::Range;
 
 use image::DynamicImage;
 
+use super::footprint::Fixed;
+
 /// The inverse mapping from output pixels to source points in index space (source pixel `i`'s
 /// centre at `i`).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -50,6 +52,17 @@ impl Plan {
             self.origin.0 + y * self.step_y.0,
             self.origin.1 + y * self.step_y.1,
         )
+    }
+
+    /// The source points of output row `y`'s pixels from column `first` on.
+    pub(crate) fn walk(&self, y: usize, first: usize) -> Walk {
+        let (ax, ay) = self.row_start(y);
+        let first = first as f64;
+        Walk {
+            x: Fixed::position(ax + first * self.step_x.0),
+            y: Fixed::position(ay + first * self.step_x.1),
+            step: (Fixed::step(self.step_x.0), Fixed::step(self.step_x.1)),
+        }
     }
 
     /// The columns of row `y` whose `taps`-wide footprint may reach a `(width, height)` source
@@ -124,5 +137,25 @@ impl Plan {
         let half = (taps / 2) as f64;
         let grow = |lo: f64, hi: f64| (lo.floor() - half) as i64..(hi.floor() + half + 2.0) as i64;
         (grow(lo.0, hi.0), grow(lo.1, hi.1))
+    }
+}
+
+/// The source points of consecutive pixels of an output row, in fixed point: one addition per
+/// axis and pixel (see `footprint.rs` on why not floats).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Walk {
+    x: Fixed,
+    y: Fixed,
+    step: (Fixed, Fixed),
+}
+
+impl Walk {
+    /// The current point's pixel and nearest phase along each axis ([`Fixed::locate`]); then
+    /// moves on to the next column.
+    #[inline(always)]
+    pub(crate) fn next_point(&mut self) -> ((i64, usize), (i64, usize)) {
+        let point = (self.x.locate(), self.y.locate());
+        (self.x, self.y) = (self.x.advance(self.step.0), self.y.advance(self.step.1));
+        point
     }
 }

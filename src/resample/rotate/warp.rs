@@ -35,7 +35,7 @@ use super::super::filter::Filter;
 use super::super::transfer::{Codec, Colorspace, FloatCodec, IntCodec};
 use super::Background;
 use super::canvas::{FromByte, background_samples};
-use super::footprint::{Fixed, PhaseTable, clipped, inside, mul_add, taps_per_axis};
+use super::footprint::{PhaseTable, clipped, inside, mul_add, taps_per_axis};
 use super::plan::Plan;
 
 /// Output rows per parallel task, sampled together block by block.
@@ -280,19 +280,13 @@ fn sample<const C: usize, const P: usize, const N: usize>(
     }
     let (src_w, src_h) = rows.src;
     let plan = rows.plan;
-    let (ax, ay) = plan.row_start(y);
-    let first = cols.start as f64;
-    let mut tx = Fixed::position(ax + first * plan.step_x.0);
-    let mut ty = Fixed::position(ay + first * plan.step_x.1);
-    let (sx, sy) = (Fixed::step(plan.step_x.0), Fixed::step(plan.step_x.1));
+    let mut walk = plan.walk(y, cols.start);
     let back = 1 - (N / 2) as i64;
     let (last_x, last_y) = (src_w as i64 - N as i64, src_h as i64 - N as i64);
     let (left, top) = (patch.origin.0 as i64, patch.origin.1 as i64);
     let pixels = &patch.pixels[..];
     for out in &mut row[cols] {
-        let (bx, px) = tx.locate();
-        let (by, py) = ty.locate();
-        (tx, ty) = (tx.advance(sx), ty.advance(sy));
+        let ((bx, px), (by, py)) = walk.next_point();
         let (x0, y0) = (bx + back, by + back);
         let (wx, wy) = (rows.table.at(px), rows.table.at(py));
         let s = if (0..=last_x).contains(&x0) && (0..=last_y).contains(&y0) {
