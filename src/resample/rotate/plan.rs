@@ -11,6 +11,8 @@ use std::ops::Range;
 
 use image::DynamicImage;
 
+use super::footprint::Fixed;
+
 /// The inverse mapping from output pixels to source points in index space (source pixel `i`'s
 /// centre at `i`).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -52,6 +54,17 @@ impl Plan {
         )
     }
 
+    /// The source points of output row `y`'s pixels from column `first` on.
+    pub(crate) fn walk(&self, y: usize, first: usize) -> Walk {
+        let (ax, ay) = self.row_start(y);
+        let first = first as f64;
+        Walk {
+            x: Fixed::position(ax + first * self.step_x.0),
+            y: Fixed::position(ay + first * self.step_x.1),
+            step: (Fixed::step(self.step_x.0), Fixed::step(self.step_x.1)),
+        }
+    }
+
     /// The columns of row `y` whose `taps`-wide footprint may reach a `(width, height)` source
     /// (a superset by a pixel or so: the sampler clips exactly).
     pub(crate) fn span(
@@ -83,8 +96,7 @@ impl Plan {
     }
 
     /// The source pixels that the `taps`-wide footprints of the output pixels `cols × rows` can
-    /// read, within a `(width, height)` source: the bounding box of the block's four corner
-    /// points, grown by the footprint's reach and a pixel for rounding.
+    /// read, within a `(width, height)` source: [`Plan::bounds`] clipped to the source.
     pub(crate) fn reach(
         &self,
         cols: &Range<usize>,
@@ -92,6 +104,23 @@ impl Plan {
         taps: usize,
         (width, height): (usize, usize),
     ) -> (Range<usize>, Range<usize>) {
+        let (xs, ys) = self.bounds(cols, rows, taps);
+        let clip = |r: Range<i64>, len: usize| {
+            let start = r.start.clamp(0, len as i64) as usize;
+            start..(r.end.clamp(0, len as i64) as usize).max(start)
+        };
+        (clip(xs, width), clip(ys, height))
+    }
+
+    /// The pixel positions, inside the source or not, that the `taps`-wide footprints of the
+    /// output pixels `cols × rows` can read: the bounding box of the block's four corner points,
+    /// grown by the footprint's reach and a pixel for rounding.
+    pub(crate) fn bounds(
+        &self,
+        cols: &Range<usize>,
+        rows: &Range<usize>,
+        taps: usize,
+    ) -> (Range<i64>, Range<i64>) {
         let corners = [
             (cols.start, rows.start),
             (cols.end - 1, rows.start),
@@ -106,11 +135,27 @@ impl Plan {
             hi = (hi.0.max(tx), hi.1.max(ty));
         }
         let half = (taps / 2) as f64;
-        let clip = |lo: f64, hi: f64, len: usize| {
-            let start = (lo.floor() - half).clamp(0.0, len as f64) as usize;
-            let end = (hi.floor() + half + 2.0).clamp(0.0, len as f64) as usize;
-            start..end.max(start)
-        };
-        (clip(lo.0, hi.0, width), clip(lo.1, hi.1, height))
+        let grow = |lo: f64, hi: f64| (lo.floor() - half) as i64..(hi.floor() + half + 2.0) as i64;
+        (grow(lo.0, hi.0), grow(lo.1, hi.1))
+    }
+}
+
+/// The source points of consecutive pixels of an output row, in fixed point: one addition per
+/// axis and pixel (see `footprint.rs` on why not floats).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Walk {
+    x: Fixed,
+    y: Fixed,
+    step: (Fixed, Fixed),
+}
+
+impl Walk {
+    /// The current point's pixel and nearest phase along each axis ([`Fixed::locate`]); then
+    /// moves on to the next column.
+    #[inline(always)]
+    pub(crate) fn next_point(&mut self) -> ((i64, usize), (i64, usize)) {
+        let point = (self.x.locate(), self.y.locate());
+        (self.x, self.y) = (self.x.advance(self.step.0), self.y.advance(self.step.1));
+        point
     }
 }
