@@ -60,9 +60,8 @@ pub struct NearestSearch {
     colors: Vec<[f32; 3]>,
     /// Palette colours in the distance space.
     points: Vec<[f32; 3]>,
-    /// Per cell, 4 bytes (so the 64³ grid is 1 MiB and stays in cache better): the one
-    /// candidate's index with [`SINGLE`] set, or the offset in `candidates` of the cell's list.
-    cells: Vec<u32>,
+    /// Per cell, its one candidate or the offset in `candidates` of its list.
+    cells: Cells,
     /// The distinct candidate lists of the cells with several, each as its length, the
     /// distance of its farthest pair of colours (×[`FAR_SCALE`], rounded up), then the indices.
     /// Cells share lists: a 16-colour palette has a few hundred, which stay in cache.
@@ -127,8 +126,75 @@ impl Axis {
     }
 }
 
-/// The flag of a cell whose only candidate is the low bits.
-const SINGLE: u32 = 1 << 31;
+/// A grid cell's entry.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Entry {
+    /// The one colour that can be nearest in the cell.
+    One(u16),
+    /// The offset in `candidates` of the cell's list.
+    Several(u32),
+}
+
+/// The grid's entries, 2 bytes a cell when every one fits in 15 bits (so a 64³ grid is 512 KiB
+/// and more of it stays in cache; error diffusion's queries jump between cells), else 4; the
+/// top bit marks a cell with one candidate.
+#[derive(Debug, Clone)]
+enum Cells {
+    Narrow(Vec<u16>),
+    Wide(Vec<u32>),
+}
+
+impl Cells {
+    fn new(entries: &[Entry]) -> Cells {
+        let fits = entries.iter().all(|&e| match e {
+            Entry::One(i) => i < 1 << 15,
+            Entry::Several(at) => at < 1 << 15,
+        });
+        if fits {
+            Cells::Narrow(
+                entries
+                    .iter()
+                    .map(|&e| match e {
+                        Entry::One(i) => 1 << 15 | i,
+                        Entry::Several(at) => at as u16,
+                    })
+                    .collect(),
+            )
+        } else {
+            Cells::Wide(
+                entries
+                    .iter()
+                    .map(|&e| match e {
+                        Entry::One(i) => 1 << 31 | i as u32,
+                        Entry::Several(at) => at,
+                    })
+                    .collect(),
+            )
+        }
+    }
+
+    #[inline(always)]
+    fn get(&self, i: usize) -> Entry {
+        match self {
+            Cells::Narrow(c) => {
+                let v = c[i];
+                if v & 1 << 15 != 0 {
+                    Entry::One(v & !(1 << 15))
+                } else {
+                    Entry::Several(v as u32)
+                }
+            }
+            Cells::Wide(c) => {
+                let v = c[i];
+                if v & 1 << 31 != 0 {
+                    Entry::One(v as u16)
+                } else {
+                    Entry::Several(v)
+                }
+            }
+        }
+    }
+}
 
 /// Slack for rounding on a distance-space position: the cube root's 4·10⁻⁷ relative error
 /// through the Oklab matrix (under 1.4·10⁻⁶) and the f32 sums, with room to spare.
@@ -199,12 +265,12 @@ impl NearestSearch {
                 candidates(block, &axis, space, &corners, &points, among, RADIUS_MARGIN)
             })
             .collect();
-        let mut cells = Vec::with_capacity(per_cell.len());
+        let mut entries = Vec::with_capacity(per_cell.len());
         let mut candidates = Vec::new();
         let mut lists: HashMap<Vec<u16>, u32> = HashMap::new();
         for list in per_cell {
             if let [only] = list[..] {
-                cells.push(SINGLE | only as u32);
+                entries.push(Entry::One(only));
                 continue;
             }
             let at = *lists.entry(list).or_insert_with_key(|list| {
@@ -214,15 +280,16 @@ impl NearestSearch {
                     .map(|(a, b)| dist2(points[a as usize], points[b as usize]))
                     .fold(0.0, f32::max)
                     .sqrt();
-                // At most 64³ lists of at most 258 entries (32³ of 4098): below SINGLE.
+                // At most 64³ lists of at most 258 entries (32³ of 4098): within 31 bits.
                 let at = candidates.len() as u32;
                 candidates.push(list.len() as u16);
                 candidates.push((far * FAR_SCALE).ceil().min(u16::MAX as f32) as u16);
                 candidates.extend(list);
                 at
             });
-            cells.push(at);
+            entries.push(Entry::Several(at));
         }
+        let cells = Cells::new(&entries);
         NearestSearch {
             space,
             grid,
@@ -244,18 +311,17 @@ impl NearestSearch {
     #[inline(always)]
     pub fn nearest(&self, v: [f32; 3]) -> u16 {
         let v = v.map(|c| c.clamp(0.0, 1.0));
-        let cell = self.cell_of(v);
-        if cell & SINGLE != 0 {
-            return cell as u16;
+        match self.cell_of(v) {
+            Entry::One(i) => i,
+            Entry::Several(at) => self.nearest_of_several(v, at),
         }
-        self.nearest_of_several(v, cell)
     }
 
     /// [`NearestSearch::nearest`] in a cell with several candidates, out of line so the
     /// one-candidate case inlines into the dithering loops.
     #[inline(never)]
-    fn nearest_of_several(&self, v: [f32; 3], cell: u32) -> u16 {
-        let (list, far) = self.list(cell);
+    fn nearest_of_several(&self, v: [f32; 3], at: u32) -> u16 {
+        let (list, far) = self.list(at);
         if let Some((near, bound)) = self.space.to_distance_bounded(v) {
             let (mut best, mut best_d, mut second_d) = (0, f32::INFINITY, f32::INFINITY);
             for &c in list {
@@ -289,10 +355,11 @@ impl NearestSearch {
         best.1
     }
 
-    /// The candidates of a cell with several, and the distance of their farthest pair.
+    /// The candidates of a cell with several (its list at `at`), and the distance of their
+    /// farthest pair.
     #[inline]
-    fn list(&self, cell: u32) -> (&[u16], f32) {
-        let at = cell as usize;
+    fn list(&self, at: u32) -> (&[u16], f32) {
+        let at = at as usize;
         let (len, far) = (self.candidates[at] as usize, self.candidates[at + 1]);
         (
             &self.candidates[at + 2..at + 2 + len],
@@ -306,11 +373,10 @@ impl NearestSearch {
     #[cfg(test)]
     fn answers_directly(&self, v: [f32; 3]) -> bool {
         let v = v.map(|c| c.clamp(0.0, 1.0));
-        let cell = self.cell_of(v);
-        if cell & SINGLE != 0 {
+        let Entry::Several(at) = self.cell_of(v) else {
             return true;
-        }
-        let (list, far) = self.list(cell);
+        };
+        let (list, far) = self.list(at);
         let Some((near, bound)) = self.space.to_distance_bounded(v) else {
             return false;
         };
@@ -324,9 +390,9 @@ impl NearestSearch {
 
     /// The grid cell entry of `v`, in the unit cube.
     #[inline]
-    fn cell_of(&self, v: [f32; 3]) -> u32 {
+    fn cell_of(&self, v: [f32; 3]) -> Entry {
         let [i, j, k] = v.map(|c| self.axis.of(c));
-        self.cells[(i * self.grid + j) * self.grid + k]
+        self.cells.get((i * self.grid + j) * self.grid + k)
     }
 
     /// The same answer by comparing every palette colour: the reference the grid is checked
@@ -468,6 +534,24 @@ mod tests {
     }
 
     #[test]
+    fn cells_take_two_bytes_when_every_entry_fits() {
+        let small = [
+            Entry::One(3),
+            Entry::Several(0),
+            Entry::Several(32_767),
+            Entry::One(0),
+        ];
+        let large = [Entry::One(4096), Entry::Several(32_768), Entry::Several(5)];
+        for entries in [&small[..], &large[..]] {
+            let cells = Cells::new(entries);
+            assert_eq!(matches!(cells, Cells::Narrow(_)), entries.len() == 4);
+            for (i, &e) in entries.iter().enumerate() {
+                assert_eq!(cells.get(i), e);
+            }
+        }
+    }
+
+    #[test]
     fn palette_colours_find_themselves_and_most_cells_need_no_comparison() {
         let mut rng = StdRng::seed_from_u64(5);
         let palette = random_palette(&mut rng, 16);
@@ -481,11 +565,11 @@ mod tests {
             .filter(|_| !search.answers_directly(rng.random()))
             .count();
         assert!(converted < 2_000, "{converted} of 100000 converted");
-        let single = search.cells.iter().filter(|&&c| c & SINGLE != 0).count();
-        assert!(
-            single * 2 > search.cells.len(),
-            "{single} of {}",
-            search.cells.len()
-        );
+        assert!(matches!(search.cells, Cells::Narrow(_)));
+        let cells = search.grid.pow(3);
+        let single = (0..cells)
+            .filter(|&i| matches!(search.cells.get(i), Entry::One(_)))
+            .count();
+        assert!(single * 2 > cells, "{single} of {cells}");
     }
 }
