@@ -194,14 +194,7 @@ unsafe fn horizontal_avx512<const C: usize>(h: &Horizontal<C>, src: &[i16], out:
                 px[0] = v as i16;
             } else {
                 // Lane quadruples (R, G, B, unused) of the four pairs, summed.
-                let half = _mm256_add_epi32(
-                    _mm512_castsi512_si256(acc),
-                    _mm512_extracti64x4_epi64::<1>(acc),
-                );
-                let quarter = _mm_add_epi32(
-                    _mm256_castsi256_si128(half),
-                    _mm256_extracti128_si256::<1>(half),
-                );
+                let quarter = sum_quarters(acc);
                 let r = _mm_srai_epi32::<{ SHIFT as i32 }>(_mm_add_epi32(quarter, round));
                 let bits = _mm_cvtsi128_si64(_mm_packs_epi32(r, r)) as u64;
                 for (c, v) in px.iter_mut().enumerate() {
@@ -210,4 +203,19 @@ unsafe fn horizontal_avx512<const C: usize>(h: &Horizontal<C>, src: &[i16], out:
             }
         }
     }
+}
+
+/// The four 128-bit quarters of `acc` added lane by lane: per lane quadruple, the sum over the
+/// four groups a 512-bit multiply-accumulate spread it across.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+pub(super) fn sum_quarters(acc: __m512i) -> __m128i {
+    let half = _mm256_add_epi32(
+        _mm512_castsi512_si256(acc),
+        _mm512_extracti64x4_epi64::<1>(acc),
+    );
+    _mm_add_epi32(
+        _mm256_castsi256_si128(half),
+        _mm256_extracti128_si256::<1>(half),
+    )
 }

@@ -15,6 +15,8 @@
 #[cfg(target_arch = "x86_64")]
 use std::arch::x86_64::*;
 
+#[cfg(target_arch = "x86_64")]
+use super::avx512::sum_quarters;
 use super::footprint::{LANES, OUTSIDE, Pixels, Spot, Weights, fits};
 #[cfg(target_arch = "x86_64")]
 use super::table::SHIFT;
@@ -107,14 +109,7 @@ unsafe fn footprints_avx512<const N: usize>(
                 columns,
                 _mm512_permutexvar_epi16(spread, wx),
             );
-            let half = _mm256_add_epi32(
-                _mm512_castsi512_si256(acc),
-                _mm512_extracti64x4_epi64::<1>(acc),
-            );
-            let quarter = _mm_add_epi32(
-                _mm256_castsi256_si128(half),
-                _mm256_extracti128_si256::<1>(half),
-            );
+            let quarter = sum_quarters(acc);
             let half = _mm512_castsi512_si128(round);
             let lanes = _mm_srai_epi32::<{ SHIFT as i32 }>(_mm_add_epi32(quarter, half));
             // Over the background by the coverage (lane 3), then clamped.

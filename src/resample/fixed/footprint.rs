@@ -153,19 +153,14 @@ fn footprints_reference<const N: usize>(
 
 #[cfg(test)]
 mod tests {
+    use rand::{Rng, SeedableRng, rngs::StdRng};
+
     use super::*;
 
     /// Seeded values in `lo..hi`.
     fn values(n: usize, seed: u64, lo: i32, hi: i32) -> Vec<i32> {
-        let mut s = seed;
-        (0..n)
-            .map(|_| {
-                s ^= s << 13;
-                s ^= s >> 7;
-                s ^= s << 17;
-                lo + (s % (hi - lo) as u64) as i32
-            })
-            .collect()
+        let mut rng = StdRng::seed_from_u64(seed);
+        (0..n).map(|_| rng.random_range(lo..hi)).collect()
     }
 
     /// Weights summing to `2^14` with negative lobes as large as Lanczos 4's, zero past `n`.
