@@ -209,6 +209,7 @@ unsafe fn horizontal_avx512<const C: usize>(h: &Horizontal<C>, src: &[i16], out:
 /// four groups a 512-bit multiply-accumulate spread it across.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
+#[inline]
 pub(super) fn sum_quarters(acc: __m512i) -> __m128i {
     let half = _mm256_add_epi32(
         _mm512_castsi512_si256(acc),
