@@ -322,37 +322,37 @@ impl NearestSearch {
     #[inline(never)]
     fn nearest_of_several(&self, v: [f32; 3], at: u32) -> u16 {
         let (list, far) = self.list(at);
-        if let Some((near, bound)) = self.space.to_distance_bounded(v) {
-            let (mut best, mut best_d, mut second_d) = (0, f32::INFINITY, f32::INFINITY);
-            for &c in list {
-                let d = dist2(near, self.points[c as usize]);
-                if d < best_d {
-                    (best, best_d, second_d) = (c, d, best_d);
-                } else if d < second_d {
-                    second_d = d;
-                }
-            }
-            // The ranking is the exact one (module docs, "Ranking without converting").
-            if second_d - best_d > 2.0 * (bound + POSITION_SLACK) * far + SQUARED_SLACK {
-                return best;
+        self.rank_cheaply(v, list, far)
+            .unwrap_or_else(|| self.nearest_converted(v, list))
+    }
+
+    /// The nearest of `list` to `v` by the cheap conversion, when its ranking is provably the
+    /// exact one (module docs, "Ranking without converting"); `far` is the distance of the
+    /// list's farthest pair.
+    #[inline]
+    fn rank_cheaply(&self, v: [f32; 3], list: &[u16], far: f32) -> Option<u16> {
+        let (near, bound) = self.space.to_distance_bounded(v)?;
+        let (mut best, mut best_d, mut second_d) = (0, f32::INFINITY, f32::INFINITY);
+        for &c in list {
+            let d = dist2(near, self.points[c as usize]);
+            if d < best_d {
+                (best, best_d, second_d) = (c, d, best_d);
+            } else if d < second_d {
+                second_d = d;
             }
         }
-        self.nearest_converted(v, list)
+        (second_d - best_d > 2.0 * (bound + POSITION_SLACK) * far + SQUARED_SLACK).then_some(best)
     }
 
     /// The nearest of `list` to `v`, converting `v` exactly: the rare slow path.
     #[cold]
     #[inline(never)]
     fn nearest_converted(&self, v: [f32; 3], list: &[u16]) -> u16 {
-        let q = self.space.to_distance(v);
-        let mut best = (f32::INFINITY, 0);
-        for &c in list {
-            let d = dist2(q, self.points[c as usize]);
-            if d < best.0 {
-                best = (d, c);
-            }
-        }
-        best.1
+        closest(
+            self.space.to_distance(v),
+            &self.points,
+            list.iter().copied(),
+        )
     }
 
     /// The candidates of a cell with several (its list at `at`), and the distance of their
@@ -377,15 +377,7 @@ impl NearestSearch {
             return true;
         };
         let (list, far) = self.list(at);
-        let Some((near, bound)) = self.space.to_distance_bounded(v) else {
-            return false;
-        };
-        let mut d: Vec<f32> = list
-            .iter()
-            .map(|&c| dist2(near, self.points[c as usize]))
-            .collect();
-        d.sort_by(f32::total_cmp);
-        d[1] - d[0] > 2.0 * (bound + POSITION_SLACK) * far + SQUARED_SLACK
+        self.rank_cheaply(v, list, far).is_some()
     }
 
     /// The grid cell entry of `v`, in the unit cube.
@@ -399,20 +391,21 @@ impl NearestSearch {
     /// and benchmarked against.
     pub fn linear_scan(&self, v: [f32; 3]) -> u16 {
         let q = self.space.to_distance(v.map(|c| c.clamp(0.0, 1.0)));
-        nearest_point(q, &self.points).0
+        closest(q, &self.points, 0..self.points.len() as u16)
     }
 }
 
-/// Index of and distance to the point nearest to `q`, lowest index on ties.
-fn nearest_point(q: [f32; 3], points: &[[f32; 3]]) -> (u16, f32) {
-    let mut best = (0, f32::INFINITY);
-    for (i, &p) in points.iter().enumerate() {
-        let d = dist2(q, p);
-        if d < best.1 {
-            best = (i as u16, d);
+/// The index of the point of `ids` nearest to `q`, the first in `ids` on ties (so the lowest,
+/// for ascending `ids`).
+fn closest(q: [f32; 3], points: &[[f32; 3]], ids: impl IntoIterator<Item = u16>) -> u16 {
+    let mut best = (f32::INFINITY, 0);
+    for c in ids {
+        let d = dist2(q, points[c as usize]);
+        if d < best.0 {
+            best = (d, c);
         }
     }
-    (best.0, best.1.sqrt())
+    best.1
 }
 
 /// A box of `span`³ grid cells whose first cell is `low` (per-channel cell numbers).

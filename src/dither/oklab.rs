@@ -1,8 +1,9 @@
 //! Linear sRGB to Oklab for the nearest-colour search, with a cube root cheaper than `cbrtf`.
 //!
 //! Error diffusion asks for the nearest colour of a value that was never seen before (the pixel
-//! plus its accumulated error), so every query in a grid cell with several candidates converts
-//! to Oklab: three cube roots. libm's `cbrtf` is exact to the last bit, one lane at a time, and
+//! plus its accumulated error), so a query in a grid cell with several candidates needs its
+//! Oklab: three cube roots. Most get it from [`from_linear_by_chords`], a table of chords with
+//! an error bound; the rest, and the palette colours, convert exactly. libm's `cbrtf` is exact to the last bit, one lane at a time, and
 //! cost 20 % of a whole `toolkit dither` run (perf); [`cbrt4`] does the three lanes at once
 //! with multiplications only, within 4·10⁻⁷ relative of the exact root on every octave (the
 //! tests check it), so it agrees with [`palette`]'s Oklab to 10⁻⁶. The search only needs the
