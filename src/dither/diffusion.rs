@@ -3,10 +3,16 @@
 //! `--matrix` text format, [`super::matrix`]); the loop is one, for all of them.
 //!
 //! Error lives in the working space (linear light by default, so the light of an area is kept),
-//! in f32, in a ring of `rows below + 1` error rows padded by the kernel's reach, so the loop has
-//! no edge cases: error pushed past the left or right edge falls into the padding and is dropped,
-//! as in every classic implementation. The accumulated value is clamped to one unit around the
-//! cube ([`OVERSHOOT`]), so error cannot run away where the palette does not reach.
+//! in f32. While a row is diffused, the error it hands on stays in registers: a window per
+//! kernel row of the columns the current pixel reaches, which slides one column per pixel and
+//! adds its leaving column to a ring of error rows (the rows below, padded by the kernel's
+//! reach, so the loop has no edge cases: error pushed past the left or right edge falls into
+//! the padding and is dropped, as in every classic implementation). Each pixel then makes one
+//! memory write per kernel row below instead of three per tap, and its successor's error comes
+//! from a register instead of a store and reload on the loop's critical path (the loop ran
+//! 20–25 % faster, measured on the 4096² photo). Kernels are fixed-size arrays per reach
+//! ([`Window`]), so the windows unroll. The accumulated value is clamped to one unit around
+//! the cube ([`OVERSHOOT`]), so error cannot run away where the palette does not reach.
 //!
 //! `serpentine` runs odd rows right to left with the kernel mirrored, which breaks up the
 //! diagonal "worms" of a fixed scan direction; `strength` scales the error handed on (0 is
@@ -19,6 +25,10 @@ use super::TRANSPARENT;
 use super::matrix::{Matrix, parse_matrix};
 use super::nearest::NearestSearch;
 use super::space::Working;
+
+/// The farthest a kernel may reach: columns either side of the current pixel, and rows below
+/// it (the parsers reject larger kernels; the classic ones reach 2 and 2).
+pub const MAX_REACH: usize = 8;
 
 /// One destination of a pixel's error: `dx` pixels along the scan and `dy` rows down.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -191,7 +201,8 @@ pub(crate) fn diffuse(
     diffuse_on(work, search, kernel, serpentine, strength, threads, out);
 }
 
-/// [`diffuse`] on exactly `threads` threads (1: the calling thread).
+/// [`diffuse`] on exactly `threads` threads (1: the calling thread), through the smallest
+/// [`Window`] that holds the kernel.
 fn diffuse_on(
     work: &Working,
     search: &NearestSearch,
@@ -201,50 +212,210 @@ fn diffuse_on(
     threads: usize,
     out: &mut [u16],
 ) {
-    let (width, height) = (work.width, work.height);
-    if width == 0 || height == 0 {
-        return;
-    }
-    let taps: Vec<(i32, usize, f32)> = kernel
+    let reach = kernel
         .taps()
         .iter()
-        .map(|t| (t.dx, t.dy as usize, t.weight * strength))
-        .collect();
-    let pad = taps
-        .iter()
-        .map(|t| t.0.unsigned_abs() as usize)
+        .map(|t| t.dx.unsigned_abs() as usize)
         .max()
         .unwrap_or(0);
-    let below = taps.iter().map(|t| t.1).max().unwrap_or(0);
-    let ring = threads + below;
-    let stride = width + 2 * pad;
-    let grid = ErrorRing {
-        cells: (0..ring * stride * 3).map(|_| AtomicU32::new(0)).collect(),
-        progress: (0..height).map(|_| AtomicUsize::new(0)).collect(),
-        ring,
-        stride,
-        pad,
-        lag: 2 * pad,
-        payback: payback_limits(search.colors()),
+    let below = kernel
+        .taps()
+        .iter()
+        .map(|t| t.dy as usize)
+        .max()
+        .unwrap_or(0);
+    let run = Run {
+        work,
+        search,
+        serpentine,
+        threads,
     };
-    let mut rows: Vec<Vec<(usize, &mut [u16])>> = (0..threads).map(|_| Vec::new()).collect();
-    for (y, row) in out.chunks_mut(width).enumerate() {
-        rows[y % threads].push((y, row));
+    match (reach, below) {
+        (0..=1, 0..=1) => run.go(&Window::<3, 2>::weights(kernel, strength), out),
+        (0..=2, 0..=2) => run.go(&Window::<5, 3>::weights(kernel, strength), out),
+        _ => run.go(
+            &Window::<{ 2 * MAX_REACH + 1 }, { MAX_REACH + 1 }>::weights(kernel, strength),
+            out,
+        ),
     }
-    let run = |mine: Vec<(usize, &mut [u16])>| {
-        for (y, row) in mine {
-            let reverse = serpentine && y % 2 == 1;
-            diffuse_row(work, search, &taps, &grid, y, reverse, below, row);
+}
+
+/// A kernel's weights laid out densely, `W` columns (reach `W / 2` either side) by `R` rows
+/// (the pixel's own and `R - 1` below): `weights[dy][dx + W / 2]`.
+struct Window<const W: usize, const R: usize> {
+    weights: [[f32; W]; R],
+}
+
+impl<const W: usize, const R: usize> Window<W, R> {
+    /// The weights of `kernel` scaled by `strength` (the kernel must fit).
+    fn weights(kernel: &Kernel, strength: f32) -> Window<W, R> {
+        let mut weights = [[0.0; W]; R];
+        for t in kernel.taps() {
+            weights[t.dy as usize][(t.dx + (W / 2) as i32) as usize] += t.weight * strength;
         }
-    };
-    if threads == 1 {
-        run(rows.pop().expect("one thread's rows"));
-    } else {
-        std::thread::scope(|scope| {
-            for mine in rows {
-                scope.spawn(|| run(mine));
+        Window { weights }
+    }
+}
+
+/// What every row of one [`diffuse_on`] shares.
+struct Run<'a> {
+    work: &'a Working<'a>,
+    search: &'a NearestSearch,
+    serpentine: bool,
+    threads: usize,
+}
+
+impl Run<'_> {
+    fn go<const W: usize, const R: usize>(&self, window: &Window<W, R>, out: &mut [u16]) {
+        let (width, height) = (self.work.width, self.work.height);
+        if width == 0 || height == 0 {
+            return;
+        }
+        let (pad, below) = (W / 2, R - 1);
+        let ring = self.threads + below;
+        let stride = width + 2 * pad;
+        let grid = ErrorRing {
+            cells: (0..ring * stride * 3).map(|_| AtomicU32::new(0)).collect(),
+            progress: (0..height).map(|_| AtomicUsize::new(0)).collect(),
+            ring,
+            stride,
+            pad,
+            lag: 2 * pad,
+            payback: payback_limits(self.search.colors()),
+        };
+        let mut rows: Vec<Vec<(usize, &mut [u16])>> =
+            (0..self.threads).map(|_| Vec::new()).collect();
+        for (y, row) in out.chunks_mut(width).enumerate() {
+            rows[y % self.threads].push((y, row));
+        }
+        let run = |mine: Vec<(usize, &mut [u16])>| {
+            for (y, row) in mine {
+                let reverse = self.serpentine && y % 2 == 1;
+                self.row(window, &grid, y, reverse, row);
             }
-        });
+        };
+        if self.threads == 1 {
+            run(rows.pop().expect("one thread's rows"));
+        } else {
+            std::thread::scope(|scope| {
+                for mine in rows {
+                    scope.spawn(|| run(mine));
+                }
+            });
+        }
+    }
+
+    /// Diffuse image row `y` into `out` (that row of the result).
+    ///
+    /// Before the pixel at scan step `s`, `win[dy][j]` holds the error so far of column
+    /// `s + j - W / 2` (in scan order) of row `y + dy`. A column enters the windows from the
+    /// ring as the pixel `W / 2` before it is reached (by then the row above has handed it all
+    /// its error: it is `2·W/2` pixels ahead), gathers this row's error, and goes back to the
+    /// ring as the pixel `W / 2` after it is done; row 0's column is the pixel's own. Every
+    /// cell thus receives its additions in exactly the order of the plain loop that adds each
+    /// tap to memory (the rows above, then this row, each in scan order): the same bits.
+    fn row<const W: usize, const R: usize>(
+        &self,
+        window: &Window<W, R>,
+        grid: &ErrorRing,
+        y: usize,
+        reverse: bool,
+        out: &mut [u16],
+    ) {
+        let (work, search) = (self.work, self.search);
+        let (width, reach) = (work.width, W / 2);
+        // Row y is the first to write row y + R - 1's slot; its last user, row
+        // y + R - 1 - ring, is done (it was this thread's previous row, or the slot is still
+        // untouched).
+        let start = grid.at(y + R - 1, -(grid.pad as isize));
+        for cell in &grid.cells[start..start + grid.stride * 3] {
+            cell.store(0, Ordering::Relaxed);
+        }
+        let base: [usize; R] = std::array::from_fn(|dy| grid.at(y + dy, 0));
+        // Cell index of scan step `s`'s column (in the padding beyond the row) in row `y + dy`.
+        let column = |dy: usize, s: usize| {
+            let s = s as isize - reach as isize;
+            let x = if reverse { width as isize - 1 - s } else { s };
+            base[dy].wrapping_add_signed(3 * x)
+        };
+        let colors = search.colors();
+        let mut win = [[[0.0f32; 3]; W]; R];
+        for block in (0..width).step_by(BLOCK) {
+            let end = (block + BLOCK).min(width);
+            if y > 0 {
+                let needed = if reverse {
+                    width
+                } else {
+                    (end + grid.lag).min(width)
+                };
+                grid.wait(y - 1, needed);
+            }
+            if block == 0 {
+                for (dy, row) in win.iter_mut().enumerate() {
+                    for (j, cell) in row.iter_mut().enumerate().take(W - 1) {
+                        *cell = grid.get(column(dy, j));
+                    }
+                }
+            }
+            for s in block..end {
+                for (dy, row) in win.iter_mut().enumerate() {
+                    row[W - 1] = grid.get(column(dy, s + W - 1));
+                }
+                let x = if reverse { width - 1 - s } else { s };
+                let i = y * width + x;
+                let err = if work.is_opaque(i) {
+                    let e = win[0][reach];
+                    let p = work.pixel(i);
+                    let v = [0, 1, 2].map(|c| (p[c] + e[c]).clamp(-OVERSHOOT, 1.0 + OVERSHOOT));
+                    let k = search.nearest(v);
+                    out[x] = k;
+                    let c = colors[k as usize];
+                    let err = [v[0] - c[0], v[1] - c[1], v[2] - c[2]];
+                    if err[0] * err[0] + err[1] * err[1] + err[2] * err[2]
+                        > grid.payback[k as usize]
+                    {
+                        err.map(|e| e * DAMPING)
+                    } else {
+                        err
+                    }
+                } else {
+                    // Neither takes nor gives error.
+                    out[x] = TRANSPARENT;
+                    [0.0; 3]
+                };
+                // Constant bounds, so the loops unroll and the windows stay in registers.
+                let mut hand_on = |dy: usize, j: usize| {
+                    let w = window.weights[dy][j];
+                    win[dy][j] = [0, 1, 2].map(|c| win[dy][j][c] + err[c] * w);
+                };
+                // Row 0 reaches only ahead of the pixel.
+                for j in reach + 1..W {
+                    hand_on(0, j);
+                }
+                for dy in 1..R {
+                    for j in 0..W {
+                        hand_on(dy, j);
+                    }
+                }
+                for (dy, row) in win.iter_mut().enumerate().skip(1) {
+                    grid.set(column(dy, s), row[0]);
+                }
+                for row in win.iter_mut() {
+                    for j in 1..W {
+                        row[j - 1] = row[j];
+                    }
+                }
+            }
+            if end == width {
+                // The columns still in the windows that lie in the row.
+                for (dy, row) in win.iter().enumerate().skip(1) {
+                    for (j, &cell) in row.iter().enumerate().take(reach) {
+                        grid.set(column(dy, width + j), cell);
+                    }
+                }
+            }
+            grid.progress[y].store(end, Ordering::Release);
+        }
     }
 }
 
@@ -252,7 +423,7 @@ fn diffuse_on(
 struct ErrorRing {
     /// `ring` rows of `stride` cells of 3 f32s (as bits), padded by `pad` on both sides.
     cells: Vec<AtomicU32>,
-    /// Per image row, the pixels done (in scan order).
+    /// Per image row, the pixels done (in scan order), with their error handed on.
     progress: Vec<AtomicUsize>,
     ring: usize,
     stride: usize,
@@ -273,13 +444,9 @@ impl ErrorRing {
         [0, 1, 2].map(|c| f32::from_bits(self.cells[i + c].load(Ordering::Relaxed)))
     }
 
-    fn add(&self, i: usize, e: [f32; 3]) {
+    fn set(&self, i: usize, e: [f32; 3]) {
         for (c, e) in e.into_iter().enumerate() {
-            let cell = &self.cells[i + c];
-            cell.store(
-                (f32::from_bits(cell.load(Ordering::Relaxed)) + e).to_bits(),
-                Ordering::Relaxed,
-            );
+            self.cells[i + c].store(e.to_bits(), Ordering::Relaxed);
         }
     }
 
@@ -298,74 +465,12 @@ impl ErrorRing {
     }
 }
 
-/// Diffuse image row `y` into `out` (that row of the result).
-#[allow(clippy::too_many_arguments)]
-fn diffuse_row(
-    work: &Working,
-    search: &NearestSearch,
-    taps: &[(i32, usize, f32)],
-    grid: &ErrorRing,
-    y: usize,
-    reverse: bool,
-    below: usize,
-    out: &mut [u16],
-) {
-    let width = work.width;
-    // Row y is the first to write row y + below's slot; its last user, row y + below - ring,
-    // is done (it was this thread's previous row, or the slot is still untouched).
-    let start = grid.at(y + below, -(grid.pad as isize));
-    for cell in &grid.cells[start..start + grid.stride * 3] {
-        cell.store(0, Ordering::Relaxed);
-    }
-    let dir: isize = if reverse { -1 } else { 1 };
-    let offsets: Vec<(usize, f32)> = taps
-        .iter()
-        .map(|&(dx, dy, w)| (grid.at(y + dy, 0) as isize + dir * dx as isize * 3, w))
-        .map(|(o, w)| (o as usize, w))
-        .collect();
-    let here = grid.at(y, 0);
-    let colors = search.colors();
-    let row = y * width;
-    for block in (0..width).step_by(BLOCK) {
-        let end = (block + BLOCK).min(width);
-        if y > 0 {
-            let needed = if reverse {
-                width
-            } else {
-                (end + grid.lag).min(width)
-            };
-            grid.wait(y - 1, needed);
-        }
-        for step in block..end {
-            let x = if reverse { width - 1 - step } else { step };
-            let i = row + x;
-            if !work.is_opaque(i) {
-                out[x] = TRANSPARENT;
-                continue;
-            }
-            let e = grid.get(here + 3 * x);
-            let p = work.pixel(i);
-            let v = [0, 1, 2].map(|c| (p[c] + e[c]).clamp(-OVERSHOOT, 1.0 + OVERSHOOT));
-            let k = search.nearest(v);
-            out[x] = k;
-            let c = colors[k as usize];
-            let mut err = [v[0] - c[0], v[1] - c[1], v[2] - c[2]];
-            if err[0] * err[0] + err[1] * err[1] + err[2] * err[2] > grid.payback[k as usize] {
-                err = err.map(|e| e * DAMPING);
-            }
-            for &(o, w) in &offsets {
-                grid.add(o + 3 * x, [err[0] * w, err[1] * w, err[2] * w]);
-            }
-        }
-        grid.progress[y].store(end, Ordering::Release);
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use rand::{Rng, SeedableRng, rngs::StdRng};
 
     use super::*;
+    use crate::dither::matrix::{Matrix, parse_matrix};
     use crate::dither::palette::Palette;
     use crate::dither::space::{Colorspace, Space};
 
@@ -384,8 +489,16 @@ mod tests {
         let work = Working::load(&img, Colorspace::Linear, 1);
         let palette = Palette::new("random", (0..12).map(|_| rng.random()).collect()).unwrap();
         let search = NearestSearch::new(&palette, Space::default());
-        for (k, name) in ErrorDiffusion::ALL {
-            let kernel = k.kernel();
+        // Beyond the classic kernels' reach: the widest window.
+        let wide = "diffusion 40\n- - - * 6 3 2\n1 2 3 4 3 2 1\n1 1 2 2 2 1 1\n- - 1 1 1 - -";
+        let Ok(Matrix::Diffusion(wide)) = parse_matrix("wide", wide) else {
+            panic!("the wide kernel parses")
+        };
+        let kernels = ErrorDiffusion::ALL
+            .into_iter()
+            .map(|(k, name)| (k.kernel(), name))
+            .chain([(wide, "wide")]);
+        for (kernel, name) in kernels {
             let run = |threads| {
                 let mut out = vec![0u16; (width * height) as usize];
                 diffuse_on(&work, &search, &kernel, false, 0.9, threads, &mut out);
@@ -399,6 +512,73 @@ mod tests {
             for threads in [2, 3, 5] {
                 assert!(run(threads) == serial, "{name} on {threads} threads");
             }
+        }
+    }
+
+    /// Error diffusion as the textbook writes it: one image-sized error buffer, each tap added
+    /// to memory as the pixel is done.
+    fn plain(work: &Working, search: &NearestSearch, kernel: &Kernel, strength: f32) -> Vec<u16> {
+        let (width, height, pad) = (work.width, work.height, 8);
+        let stride = width + 2 * pad;
+        let mut error = vec![[0.0f32; 3]; (height + 9) * stride];
+        let payback = payback_limits(search.colors());
+        let mut out = vec![0; width * height];
+        for y in 0..height {
+            for x in 0..width {
+                let i = y * width + x;
+                if !work.is_opaque(i) {
+                    out[i] = TRANSPARENT;
+                    continue;
+                }
+                let (p, e) = (work.pixel(i), error[y * stride + x + pad]);
+                let v = [0, 1, 2].map(|c| (p[c] + e[c]).clamp(-OVERSHOOT, 1.0 + OVERSHOOT));
+                let k = search.nearest(v);
+                out[i] = k;
+                let c = search.colors()[k as usize];
+                let mut err = [0, 1, 2].map(|i| v[i] - c[i]);
+                if err.iter().map(|e| e * e).sum::<f32>() > payback[k as usize] {
+                    err = err.map(|e| e * DAMPING);
+                }
+                for t in kernel.taps() {
+                    let cell = &mut error[(y + t.dy as usize) * stride
+                        + (x + pad).wrapping_add_signed(t.dx as isize)];
+                    let w = t.weight * strength;
+                    *cell = [0, 1, 2].map(|i| cell[i] + err[i] * w);
+                }
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn the_windows_give_the_plain_loops_bits() {
+        let mut rng = StdRng::seed_from_u64(10);
+        let (width, height) = (61, 17);
+        let img = image::RgbaImage::from_fn(width, height, |x, y| {
+            let a = if (x * 7 + y * 3) % 29 == 0 { 0 } else { 255 };
+            image::Rgba([(x * 4) as u8, (y * 15) as u8, rng.random(), a])
+        });
+        let img = image::DynamicImage::from(img);
+        let work = Working::load(&img, Colorspace::Linear, 1);
+        let palette = Palette::new("random", (0..9).map(|_| rng.random()).collect()).unwrap();
+        let search = NearestSearch::new(&palette, Space::default());
+        let widest = format!(
+            "diffusion 99\n{} * {}\n{}",
+            ["-"; 8].join(" "),
+            ["2"; 8].join(" "),
+            vec![format!("{}\n", ["1"; 17].join(" ")); 8].concat()
+        );
+        let Ok(Matrix::Diffusion(widest)) = parse_matrix("widest", &widest) else {
+            panic!("the widest kernel parses")
+        };
+        let kernels = ErrorDiffusion::ALL
+            .into_iter()
+            .map(|(k, name)| (k.kernel(), name))
+            .chain([(widest, "widest")]);
+        for (kernel, name) in kernels {
+            let mut out = vec![0u16; (width * height) as usize];
+            diffuse_on(&work, &search, &kernel, false, 0.8, 2, &mut out);
+            assert!(out == plain(&work, &search, &kernel, 0.8), "{name}");
         }
     }
 

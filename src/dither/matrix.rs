@@ -22,7 +22,7 @@
 //! Threshold matrices tile the image. A file whose first non-blank character is `{` is read as
 //! the JSON form of the same two kinds ([`super::matrix_json`]).
 
-use super::diffusion::{Kernel, Tap};
+use super::diffusion::{Kernel, MAX_REACH, Tap};
 use super::error::{DitherError, tokens};
 use super::matrix_json::{is_json, parse_matrix_json};
 use super::ordered::ThresholdMap;
@@ -43,6 +43,14 @@ pub fn read_matrix(path: &std::path::Path) -> Result<Matrix, DitherError> {
         source,
     })?;
     parse_matrix(&path.display().to_string(), &text)
+}
+
+/// What a kernel entry beyond [`MAX_REACH`] is told, in both formats.
+pub(crate) fn reach_limit() -> String {
+    format!(
+        "'-' (kernels reach at most {MAX_REACH} columns either side of '*' and {MAX_REACH} rows \
+         below it)"
+    )
 }
 
 /// A non-comment line: its 1-based number, the text without the comment, and its tokens.
@@ -135,6 +143,11 @@ pub fn parse_matrix(source_name: &str, text: &str) -> Result<Matrix, DitherError
                             i,
                             "'-' before '*' (pixels already done get nothing)",
                         ));
+                    }
+                    if (i as i32 - centre as i32).unsigned_abs() as usize > MAX_REACH
+                        || dy > MAX_REACH
+                    {
+                        return Err(err(row, i, &reach_limit()));
                     }
                     let weight = number(row, i, "a weight (a non-negative number) or '-'")?;
                     if weight > 0.0 {
@@ -238,6 +251,26 @@ mod tests {
             panic!()
         };
         assert_eq!(m.at(0, 1), 3.5 / 8.0);
+    }
+
+    #[test]
+    fn kernels_reach_at_most_max_reach() {
+        let row = |n: usize| vec!["1"; n].join(" ");
+        let widest = format!("diffusion 1\n{} * {}\n", ["-"; 8].join(" "), row(8));
+        let deepest = format!("diffusion 1\n*\n{}", ["1\n"; 8].concat());
+        for text in [&widest, &deepest] {
+            assert!(matches!(parse_matrix("m", text), Ok(Matrix::Diffusion(_))));
+        }
+        let wide = format!("diffusion 1\n{} * {}\n", ["-"; 9].join(" "), row(9));
+        assert_eq!(
+            parse_matrix("m.txt", &wide).unwrap_err().to_string(),
+            format!("m.txt:2:37: expected {}, found '1'", reach_limit())
+        );
+        let deep = format!("diffusion 1\n*\n{}", ["1\n"; 9].concat());
+        assert_eq!(
+            parse_matrix("m.txt", &deep).unwrap_err().to_string(),
+            format!("m.txt:11:1: expected {}, found '1'", reach_limit())
+        );
     }
 
     #[test]

@@ -16,9 +16,9 @@ use std::fmt;
 
 use serde::de::{self, DeserializeSeed, Deserializer, MapAccess, SeqAccess, Visitor};
 
-use super::diffusion::{Kernel, Tap};
+use super::diffusion::{Kernel, MAX_REACH, Tap};
 use super::error::DitherError;
-use super::matrix::Matrix;
+use super::matrix::{Matrix, reach_limit};
 use super::ordered::ThresholdMap;
 
 /// Whether a text is in the JSON form (its first non-blank character is `{`).
@@ -139,6 +139,15 @@ impl<'de> Visitor<'de> for MatrixVisitor {
                         if let Entry::Number(w) = e
                             && w > 0.0
                         {
+                            let dx = (i as i32 - centre as i32).unsigned_abs() as usize;
+                            if dx > MAX_REACH || dy > MAX_REACH {
+                                return Err(de::Error::custom(format!(
+                                    "expected {} in row {}, entry {}",
+                                    reach_limit(),
+                                    dy + 1,
+                                    i + 1
+                                )));
+                            }
                             taps.push(Tap {
                                 dx: i as i32 - centre as i32,
                                 dy: dy as u32,
