@@ -6,19 +6,24 @@ For each case (the course dragon scene; a generated icosphere of 1 310 720 trian
 1. ``toolkit bench trace CASE --write-rays DIR`` writes the 1920x1080 primary rays of the scene's
    camera (f32 origin + unit direction per pixel centre), the triangle mesh and the camera/light.
 2. Each round, in alternating order:
-   * ours: ``toolkit bench trace CASE --threads 1,2 --shade --json`` (closest-hit Mrays/s of
-     the primary rays, and the shaded render's M samples/s, per thread count; trace time only,
-     the BVH build is reported apart);
+   * ours: ``toolkit bench trace CASE --threads 1,2 --shade --direct-only --json`` (closest-hit
+     Mrays/s of the primary rays, and the shaded render's M samples/s, per thread count; trace
+     time only, the BVH build is reported apart). ``--direct-only`` renders without mirror and
+     refraction rays (max_depth 0), the work Mitsuba's ``direct`` integrator does: the course
+     dragon's materials reflect, which as written costs 2.66 rays per sample against ~1.6;
    * Embree 4 through ``embreex``: ``scene.run(origins, dirs, output=1)`` on the same arrays, 1
      thread, and 2 Python threads each casting half (``run`` releases the GIL); the scene is
      built (committed) once, before the rounds, and its build time reported;
    * Mitsuba 3 ``scalar_rgb`` and ``llvm_ad_rgb``, each in its own process (a variant is
-     process-wide): the mesh from PLY with face normals, a diffuse BSDF, the scene's directional
-     light, integrator ``direct`` with one emitter sample and no BSDF sample (a primary ray plus
-     a shadow ray, as ours), ``perspective`` camera with the same eye, target, up and vertical
-     field of view, 1 spp, box filter; ``dr.set_thread_count(T)`` sets its threads. The render
-     is timed after the scene is loaded (median of the rounds' renders after one warm-up render,
-     which for llvm includes compiling the kernel); load time reported apart.
+     process-wide): the mesh from PLY with face normals, a **two-sided** diffuse BSDF (ours is
+     two-sided; a bare ``diffuse`` is black from behind, and the dragon's floor faces down), the
+     scene's directional light, integrator ``direct`` with one emitter sample and no BSDF sample
+     (a primary ray plus a shadow ray, as ours), ``perspective`` camera with the same eye,
+     target, up and vertical field of view, 1 spp, box filter; ``dr.set_thread_count(T)`` sets
+     its threads (checked with ``dr.thread_count()``; the CPU seconds per wall second of its
+     renders are printed as "cores busy"). The render is timed after the scene is loaded (the
+     median of ``--mitsuba-renders`` renders after one warm-up render, which for llvm includes
+     compiling the kernel); load time reported apart.
 3. The median over rounds of each ratio ours/theirs (> 1: ours faster).
 
 Hit counts and mean hit distances of ours and Embree's are printed so a reader can see that the
@@ -71,27 +76,33 @@ scene = mi.load_dict({
                  "rfilter": {"type": "box"}, "pixel_format": "rgb"},
         "sampler": {"type": "independent", "sample_count": 1},
     },
+    # Two-sided, as ours: a bare `diffuse` is black seen from behind (the dragon's floor is
+    # wound facing down, so it rendered 12 % of the pixels lit against ours 59 %).
     "mesh": {"type": "ply", "filename": str(d / "mesh.ply"), "face_normals": True,
-             "bsdf": {"type": "diffuse", "reflectance": {"type": "rgb", "value": [0.8, 0.8, 0.8]}}},
+             "bsdf": {"type": "twosided", "bsdf": {
+                 "type": "diffuse", "reflectance": {"type": "rgb", "value": [0.8, 0.8, 0.8]}}}},
     "light": {"type": "directional", "direction": light["direction"],
               "irradiance": {"type": "rgb", "value": light["color"]}},
 })
 load_s = time.perf_counter() - start
-times = []
+times, cpu = [], []
 for k in range(renders + 1):
-    start = time.perf_counter()
+    start, start_cpu = time.perf_counter(), time.process_time()
     img = mi.render(scene, spp=1, seed=k)
     arr = np.asarray(img)
     times.append(time.perf_counter() - start)
+    cpu.append(time.process_time() - start_cpu)
 lit = float((arr.sum(axis=2) > 0).mean())
-print(json.dumps({"load_s": load_s, "first_s": times[0], "render_s": times[1:], "lit_share": lit}))
+print(json.dumps({"load_s": load_s, "first_s": times[0], "render_s": times[1:], "cpu_s": cpu[1:],
+                  "thread_count": dr.thread_count(), "lit_share": lit,
+                  "mean": float(arr.mean())}))
 """
 
 
 def ours(toolkit, case, threads, repeat):
     out = subprocess.run(
         [toolkit, "bench", "trace", *case, "--threads", ",".join(map(str, threads)),
-         "--repeat", str(repeat), "--shade", "--json"],
+         "--repeat", str(repeat), "--shade", "--direct-only", "--json"],
         check=True, capture_output=True, text=True).stdout
     return json.loads(out)
 
@@ -154,6 +165,8 @@ def main():
     ap.add_argument("--repeat", type=int, default=3, help="our timed runs per round (median)")
     ap.add_argument("--threads", default="1,2")
     ap.add_argument("--cases", default="dragon,icosphere8")
+    ap.add_argument("--mitsuba-renders", type=int, default=3,
+                    help="Mitsuba's timed renders per process after the warm-up (median)")
     ap.add_argument("--no-mitsuba-scalar", action="store_true",
                     help="skip scalar_rgb (slow: about 1 s per render per core)")
     args = ap.parse_args()
@@ -194,7 +207,10 @@ def main():
                     else:
                         for v in variants:
                             for t in threads:
-                                m = mitsuba(v, t, d, 1)
+                                m = mitsuba(v, t, d, args.mitsuba_renders)
+                                if m["thread_count"] != t:
+                                    sys.exit(f"mitsuba {v}: asked for {t} threads, "
+                                             f"drjit reports {m['thread_count']}")
                                 got[(v, t)] = m
                 rep = got["ours"]
                 line = [f"round {r + 1}:"]
@@ -214,11 +230,20 @@ def main():
                         add(rows, (f"mitsuba {v}", t), msps)
                         add(rows, (f"mitsuba {v} load s", t), m["load_s"])
                         add(rows, (f"mitsuba {v} first render s", t), m["first_s"])
+                        # CPU seconds per wall second of the timed renders: the cores it used.
+                        add(rows, (f"mitsuba {v} cores busy", t),
+                            statistics.median(m["cpu_s"]) / statistics.median(m["render_s"]))
                         add(ratios, (f"shaded ours/mitsuba {v}", t), ours_shade / msps)
                         line.append(f"{v} {msps:.2f} M samples/s")
                     if r == 0:
                         print(f"  T{t} hits: ours {rep['hits']} (mean t {rep['mean_hit_t']:.5f}), "
                               f"embree {e_hits} (mean t {e_t:.5f})")
+                        pixels = rep["width"] * rep["height"]
+                        # Mitsuba's `direct` traces a shadow ray from every surface hit (the
+                        # BSDF zeroes the back-lit ones afterwards); ours only where N·L > 0.
+                        print(f"  T{t} rays/sample: ours {row['shade']['rays_per_sample']:.3f}, "
+                              f"mitsuba {1 + e_hits / pixels:.3f}; lit share mitsuba " + ", ".join(
+                                  f"{v} {got[(v, t)]['lit_share']:.4f}" for v in variants))
                 print(" ".join(line), flush=True)
             print(f"  ours: BVH build {rep['bvh_build_ms']:.1f} ms "
                   f"({rep['bvh_build_ns_per_triangle']:.0f} ns/triangle, 1 thread), "

@@ -56,6 +56,10 @@ pub struct TraceArgs {
     /// Also time the whole shaded render (1 sample per pixel) at each thread count.
     #[arg(long)]
     shade: bool,
+    /// With --shade: direct lighting only (max_depth 0, no mirror or refraction rays), the work
+    /// of Mitsuba's `direct` integrator that benches/peers/trace.py compares with.
+    #[arg(long, requires = "shade")]
+    direct_only: bool,
     /// Floating-point type of the BVH and the intersections.
     #[arg(long, value_enum, default_value_t = PrecisionArg::F32)]
     precision: PrecisionArg,
@@ -177,6 +181,7 @@ fn measure<R: Real>(
         "width": scene.film.width,
         "height": scene.film.height,
         "precision": format!("{:?}", Precision::from(args.precision)).to_lowercase(),
+        "direct_only": args.direct_only,
         "triangles": triangles,
         "rays": rays.len(),
         "hits": summary.hits,
@@ -221,6 +226,16 @@ fn measure<R: Real>(
 
 /// The whole render at one sample per pixel, timed by the renderer's own trace phase.
 fn shade_row(args: &TraceArgs, scene: &Scene, threads: usize) -> anyhow::Result<ShadeRow> {
+    let direct;
+    let scene = if args.direct_only {
+        direct = Scene {
+            max_depth: 0,
+            ..scene.clone()
+        };
+        &direct
+    } else {
+        scene
+    };
     let opts = RenderOptions {
         threads: Some(threads),
         precision: args.precision.into(),
