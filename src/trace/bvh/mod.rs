@@ -10,6 +10,7 @@
 //! blocker. Both count the work they do ([`TraversalCounts`]) for `--stats`.
 
 mod build;
+mod dispatch;
 mod wide;
 
 use arrayvec::ArrayVec;
@@ -220,6 +221,17 @@ impl<R: Real> Bvh<R> {
         t_max: R,
         counts: &mut TraversalCounts,
     ) -> Option<(usize, PrimitiveHit<R>)> {
+        dispatch::closest(self, ray, t_max, counts)
+    }
+
+    /// [`Bvh::closest`] as written, inlined into each compilation `dispatch.rs` chooses from.
+    #[inline(always)]
+    fn closest_portable(
+        &self,
+        ray: &TraceRay<R>,
+        t_max: R,
+        counts: &mut TraversalCounts,
+    ) -> Option<(usize, PrimitiveHit<R>)> {
         let mut best_t = t_max;
         let mut best: Option<(usize, Option<[R; 3]>)> = None;
         self.traverse(ray, counts, |leaf| {
@@ -251,6 +263,12 @@ impl<R: Real> Bvh<R> {
     /// Whether anything lies on the ray in `(0, t_max)`; the traversal stops at the first leaf
     /// holding a blocker.
     pub fn any_hit(&self, ray: &TraceRay<R>, t_max: R, counts: &mut TraversalCounts) -> bool {
+        dispatch::any_hit(self, ray, t_max, counts)
+    }
+
+    /// [`Bvh::any_hit`] as written, inlined into each compilation `dispatch.rs` chooses from.
+    #[inline(always)]
+    fn any_hit_portable(&self, ray: &TraceRay<R>, t_max: R, counts: &mut TraversalCounts) -> bool {
         let mut found = false;
         self.traverse(ray, counts, |leaf| {
             let (_, hits) = self.leaf_triangles(leaf, ray, t_max);
