@@ -45,6 +45,12 @@ fn icosphere_rays_hit_and_the_peer_files_describe_them() {
         // One primary ray per pixel and a shadow ray where the sphere faces the light.
         let rps = r["shade"]["rays_per_sample"].as_f64().unwrap();
         assert!((1.2..1.8).contains(&rps), "{rps}");
+        // CPU time of the process per run, read from /proc on Linux.
+        if cfg!(target_os = "linux") {
+            for cpu in [&r["cpu_ms"], &r["shade"]["cpu_ms"]] {
+                assert!(cpu.as_f64().is_some_and(|c| c >= 0.0), "{r}");
+            }
+        }
     }
     let rays = std::fs::read(dir.path("peer/rays.npy")).unwrap();
     assert_eq!(npy_shape(&rays), ("(2304, 6)".to_string(), 2304 * 24));
@@ -68,4 +74,39 @@ fn bad_sizes_and_thread_counts_are_errors() {
         assert_eq!(out.status.code(), Some(2), "{args:?}");
         assert!(stderr_of(&out).contains("expected"), "{}", stderr_of(&out));
     }
+}
+
+/// A scene whose floor is a mirror: --direct-only drops the mirror rays (what Mitsuba's `direct`
+/// integrator traces), and needs --shade.
+#[test]
+fn direct_only_drops_the_mirror_rays() {
+    let dir = Dir::new();
+    let scene = "camera 0 1 3 0 -0.3 -1 0 1 0 30\n\
+                 directional_light 1 1 1 0 -1 -0.2\n\
+                 max_vertices 4\n\
+                 vertex -5 0 -5\nvertex 5 0 -5\nvertex 5 0 5\nvertex -5 0 5\n\
+                 material 0.1 0.1 0.1 0.5 0.5 0.5 0.5 0.5 0.5 10 0 0 0 1\n\
+                 triangle 0 1 2\ntriangle 0 2 3\n\
+                 sphere 0 0.5 0 0.5\n";
+    std::fs::write(dir.path("mirror.scn"), scene).unwrap();
+    let rays_per_sample = |extra: &[&str]| {
+        let out = toolkit(&dir)
+            .args(["bench", "trace", "mirror.scn", "--size", "32x24", "--threads", "1"])
+            .args(["--repeat", "1", "--shade", "--json"])
+            .args(extra)
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", stderr_of(&out));
+        let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(v["direct_only"], !extra.is_empty());
+        v["rows"][0]["shade"]["rays_per_sample"].as_f64().unwrap()
+    };
+    let (all, direct) = (rays_per_sample(&[]), rays_per_sample(&["--direct-only"]));
+    assert!(direct < all - 0.5, "{direct} {all}");
+    assert!((1.0..=2.0).contains(&direct), "{direct}");
+    let out = toolkit(&dir)
+        .args(["bench", "trace", "mirror.scn", "--direct-only"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
 }

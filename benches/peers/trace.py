@@ -24,7 +24,12 @@ For each case (the course dragon scene; a generated icosphere of 1 310 720 trian
      renders are printed as "cores busy"). The render is timed after the scene is loaded (the
      median of ``--mitsuba-renders`` renders after one warm-up render, which for llvm includes
      compiling the kernel); load time reported apart.
-3. The median over rounds of each ratio ours/theirs (> 1: ours faster).
+3. The median over rounds of each ratio ours/theirs (> 1: ours faster), and of the CPU-time
+   ratios theirs/ours (CPU seconds of every thread of the process per cast or render: ours from
+   ``/proc/self/stat``, Embree's and Mitsuba's from ``time.process_time()``; > 1: ours spends
+   less). On a machine shared with other jobs a process waits for a core for a share of its
+   wall time that changes from run to run; CPU time does not count the waiting, so on one thread
+   its ratio estimates the quiet-machine ratio (cache and hyper-thread sharing still count).
 
 Hit counts and mean hit distances of ours and Embree's are printed so a reader can see that the
 two cast the same rays at the same mesh.
@@ -126,7 +131,8 @@ class Embree:
         self.triangles = len(faces)
 
     def cast(self, threads):
-        """Seconds to cast every ray with `threads` Python threads over equal slices."""
+        """Wall and CPU seconds to cast every ray with `threads` Python threads over equal
+        slices, the hit count and mean hit distance."""
         n = len(self.origins)
         bounds = [n * k // threads for k in range(threads + 1)]
         results = [None] * threads
@@ -135,7 +141,7 @@ class Embree:
             a, b = bounds[k], bounds[k + 1]
             results[k] = self.scene.run(self.origins[a:b], self.dirs[a:b], output=1)
 
-        start = time.perf_counter()
+        start, start_cpu = time.perf_counter(), time.process_time()
         if threads == 1:
             work(0)
         else:
@@ -144,11 +150,11 @@ class Embree:
                 t.start()
             for t in pool:
                 t.join()
-        elapsed = time.perf_counter() - start
+        elapsed, cpu = time.perf_counter() - start, time.process_time() - start_cpu
         prim = np.concatenate([r["primID"] for r in results])
         tfar = np.concatenate([r["tfar"] for r in results])
         hit = prim >= 0
-        return elapsed, int(hit.sum()), float(tfar[hit].astype(np.float64).mean())
+        return elapsed, cpu, int(hit.sum()), float(tfar[hit].astype(np.float64).mean())
 
 
 def mitsuba(variant, threads, d, renders):
@@ -202,8 +208,8 @@ def main():
                         got["ours"] = rep
                     elif step == "embree":
                         for t in threads:
-                            s, hits, mean_t = embree.cast(t)
-                            got[("embree", t)] = (len(embree.origins) / s / 1e6, hits, mean_t)
+                            s, cpu, hits, mean_t = embree.cast(t)
+                            got[("embree", t)] = (len(embree.origins) / s / 1e6, cpu, hits, mean_t)
                     else:
                         for v in variants:
                             for t in threads:
@@ -216,10 +222,14 @@ def main():
                 line = [f"round {r + 1}:"]
                 for row in rep["rows"]:
                     t = row["threads"]
-                    e_mrays, e_hits, e_t = got[("embree", t)]
+                    e_mrays, e_cpu, e_hits, e_t = got[("embree", t)]
                     add(rows, ("ours closest hit", t), row["mrays_per_s"])
                     add(rows, ("embree closest hit", t), e_mrays)
                     add(ratios, ("closest hit ours/embree", t), row["mrays_per_s"] / e_mrays)
+                    # CPU seconds per cast, theirs over ours (> 1: ours spends less): on a
+                    # machine shared with other work, the ratio waiting for a core cannot skew.
+                    if row["cpu_ms"]:
+                        add(ratios, ("closest hit CPU embree/ours", t), e_cpu * 1e3 / row["cpu_ms"])
                     ours_shade = row["shade"]["msamples_per_s"]
                     add(rows, ("ours shaded", t), ours_shade)
                     line.append(f"T{t} ours {row['mrays_per_s']:.2f} embree {e_mrays:.2f} Mrays/s;"
@@ -234,6 +244,9 @@ def main():
                         add(rows, (f"mitsuba {v} cores busy", t),
                             statistics.median(m["cpu_s"]) / statistics.median(m["render_s"]))
                         add(ratios, (f"shaded ours/mitsuba {v}", t), ours_shade / msps)
+                        if row["shade"]["cpu_ms"]:
+                            add(ratios, (f"shaded CPU mitsuba {v}/ours", t),
+                                statistics.median(m["cpu_s"]) * 1e3 / row["shade"]["cpu_ms"])
                         line.append(f"{v} {msps:.2f} M samples/s")
                     if r == 0:
                         print(f"  T{t} hits: ours {rep['hits']} (mean t {rep['mean_hit_t']:.5f}), "

@@ -94,6 +94,9 @@ struct ThreadRow {
     threads: usize,
     closest_hit: Timing,
     mrays_per_s: f64,
+    /// Median CPU milliseconds (all threads) per timed cast: on a machine shared with other
+    /// work, what the cast costs however often it waited for a core.
+    cpu_ms: Option<f64>,
     shade: Option<ShadeRow>,
 }
 
@@ -102,6 +105,8 @@ struct ShadeRow {
     /// Trace time only (the BVH build is reported apart, as Mitsuba's scene load is).
     trace: Timing,
     msamples_per_s: f64,
+    /// Median CPU milliseconds (all threads) per timed render.
+    cpu_ms: Option<f64>,
     rays_per_sample: f64,
 }
 
@@ -155,12 +160,18 @@ fn measure<R: Real>(
     let mut rows = Vec::new();
     for &threads in &args.threads {
         let pool = pool(Some(threads))?;
+        let mut cpu = Vec::new();
         let (closest_hit, s) = Timing::measure(
             args.warmup,
             args.repeat,
             &mut (),
             |_| (),
-            |_| Ok(pool.install(|| throughput::cast(&bvh, rays))),
+            |_| {
+                let before = process_cpu_s();
+                let s = pool.install(|| throughput::cast(&bvh, rays));
+                cpu.push(cpu_ms_since(before));
+                Ok(s)
+            },
         )?;
         summary = s;
         let shade = if args.shade {
@@ -171,6 +182,7 @@ fn measure<R: Real>(
         rows.push(ThreadRow {
             threads,
             mrays_per_s: rays.len() as f64 / closest_hit.median_ms / 1e3,
+            cpu_ms: median_cpu(&cpu[args.warmup..]),
             closest_hit,
             shade,
         });
@@ -242,11 +254,14 @@ fn shade_row(args: &TraceArgs, scene: &Scene, threads: usize) -> anyhow::Result<
         ..RenderOptions::default()
     };
     let mut samples_ms = Vec::new();
+    let mut cpu = Vec::new();
     let mut rays = 0;
     for run in 0..args.warmup + args.repeat {
+        let before = process_cpu_s();
         let r = render(scene, &opts)?;
         if run >= args.warmup {
             samples_ms.push(r.timings.trace.as_secs_f64() * 1e3);
+            cpu.push(cpu_ms_since(before));
         }
         rays = r.counts.total();
     }
@@ -262,8 +277,35 @@ fn shade_row(args: &TraceArgs, scene: &Scene, threads: usize) -> anyhow::Result<
     Ok(ShadeRow {
         msamples_per_s: pixels / trace.median_ms / 1e3,
         rays_per_sample: rays as f64 / pixels,
+        cpu_ms: median_cpu(&cpu),
         trace,
     })
+}
+
+/// CPU seconds this process has used, user and system, every thread (exited ones too): Linux's
+/// `/proc/self/stat` in its fixed 100 Hz ticks; `None` where there is no such file.
+fn process_cpu_s() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // After the parenthesised command name come field 3 (state) onward: utime is field 14,
+    // stime field 15.
+    let fields: Vec<&str> = stat
+        .get(stat.rfind(')')? + 1..)?
+        .split_whitespace()
+        .collect();
+    let ticks = |i: usize| fields.get(i)?.parse::<u64>().ok();
+    Some((ticks(11)? + ticks(12)?) as f64 / 100.0)
+}
+
+/// CPU milliseconds since `before` (from [`process_cpu_s`]).
+fn cpu_ms_since(before: Option<f64>) -> Option<f64> {
+    Some((process_cpu_s()? - before?) * 1e3)
+}
+
+/// The median of per-run CPU times, when every run had one.
+fn median_cpu(runs: &[Option<f64>]) -> Option<f64> {
+    let mut ms: Vec<f64> = runs.iter().copied().collect::<Option<_>>()?;
+    ms.sort_by(f64::total_cmp);
+    (!ms.is_empty()).then(|| median(&ms))
 }
 
 /// The rays, the triangle mesh and the camera and lights, for the peer script.
