@@ -91,7 +91,15 @@ fn direct_only_drops_the_mirror_rays() {
     std::fs::write(dir.path("mirror.scn"), scene).unwrap();
     let rays_per_sample = |extra: &[&str]| {
         let out = toolkit(&dir)
-            .args(["bench", "trace", "mirror.scn", "--size", "32x24", "--threads", "1"])
+            .args([
+                "bench",
+                "trace",
+                "mirror.scn",
+                "--size",
+                "32x24",
+                "--threads",
+                "1",
+            ])
             .args(["--repeat", "1", "--shade", "--json"])
             .args(extra)
             .output()

@@ -25,9 +25,9 @@ For each case (the course dragon scene; a generated icosphere of 1 310 720 trian
      median of ``--mitsuba-renders`` renders after one warm-up render, which for llvm includes
      compiling the kernel); load time reported apart.
 3. The median over rounds of each ratio ours/theirs (> 1: ours faster), and of the CPU-time
-   ratios theirs/ours (CPU seconds of every thread of the process per cast or render: ours from
-   ``/proc/self/stat``, Embree's and Mitsuba's from ``time.process_time()``; > 1: ours spends
-   less). On a machine shared with other jobs a process waits for a core for a share of its
+   ratios theirs/ours (CPU seconds per cast or render: ours those of its worker threads from
+   ``/proc``, which leaves out the BVH build on the calling thread as the wall time does;
+   Embree's and Mitsuba's every thread's from ``time.process_time()``; > 1: ours spends less). On a machine shared with other jobs a process waits for a core for a share of its
    wall time that changes from run to run; CPU time does not count the waiting, so on one thread
    its ratio estimates the quiet-machine ratio (cache and hyper-thread sharing still count).
 

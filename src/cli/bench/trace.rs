@@ -94,8 +94,8 @@ struct ThreadRow {
     threads: usize,
     closest_hit: Timing,
     mrays_per_s: f64,
-    /// Median CPU milliseconds (all threads) per timed cast: on a machine shared with other
-    /// work, what the cast costs however often it waited for a core.
+    /// Median CPU milliseconds of the worker threads per timed cast: on a machine shared with
+    /// other work, what the cast costs however often it waited for a core.
     cpu_ms: Option<f64>,
     shade: Option<ShadeRow>,
 }
@@ -105,7 +105,8 @@ struct ShadeRow {
     /// Trace time only (the BVH build is reported apart, as Mitsuba's scene load is).
     trace: Timing,
     msamples_per_s: f64,
-    /// Median CPU milliseconds (all threads) per timed render.
+    /// Median CPU milliseconds of the render's worker threads per timed render (the trace
+    /// phase: the BVH is built on the calling thread).
     cpu_ms: Option<f64>,
     rays_per_sample: f64,
 }
@@ -282,10 +283,16 @@ fn shade_row(args: &TraceArgs, scene: &Scene, threads: usize) -> anyhow::Result<
     })
 }
 
-/// CPU seconds this process has used, user and system, every thread (exited ones too): Linux's
-/// `/proc/self/stat` in its fixed 100 Hz ticks; `None` where there is no such file.
+/// CPU seconds the worker threads have used, user and system: the process's (every thread,
+/// exited ones too) less the calling thread's, which builds the BVH and then only waits for the
+/// pool. From Linux's `/proc` in its fixed 100 Hz ticks; `None` where there is no such file.
 fn process_cpu_s() -> Option<f64> {
-    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    Some(cpu_s("/proc/self/stat")? - cpu_s("/proc/thread-self/stat")?)
+}
+
+/// utime + stime of a `/proc` `stat` file, in seconds.
+fn cpu_s(path: &str) -> Option<f64> {
+    let stat = std::fs::read_to_string(path).ok()?;
     // After the parenthesised command name come field 3 (state) onward: utime is field 14,
     // stime field 15.
     let fields: Vec<&str> = stat
