@@ -17,8 +17,8 @@
 use std::arch::x86_64::*;
 use std::ops::Range;
 
-use super::kernel::{Horizontal, PAD};
-use super::table::{DecodeTable, SHIFT};
+use super::kernel::{ENCODE_PAD, Horizontal, PAD};
+use super::table::{DecodeTable, LEVEL_SHIFT, SHIFT};
 
 /// Whether the CPU has what these forms use.
 pub(super) fn available() -> bool {
@@ -26,6 +26,7 @@ pub(super) fn available() -> bool {
     {
         is_x86_feature_detected!("avx512f")
             && is_x86_feature_detected!("avx512bw")
+            && is_x86_feature_detected!("avx512vl")
             && is_x86_feature_detected!("avx512vnni")
             && is_x86_feature_detected!("avx512vbmi")
     }
@@ -43,6 +44,16 @@ pub(super) fn decode(table: &DecodeTable, src: &[u8], out: &mut [i16]) {
     }
 }
 
+/// [`super::kernel::encode`]; only called when [`available`].
+pub(super) fn encode(table: &[u8], src: &[i16], out: &mut [u8]) {
+    assert!(available() && src.len() == out.len() && table.len() > ENCODE_PAD);
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: the features were checked; lengths are equal and the table padded (asserted).
+    unsafe {
+        encode_avx512(table, src, out)
+    }
+}
+
 /// [`super::kernel::Vertical::apply`] on taps packed in pairs; only called when [`available`].
 pub(super) fn vertical(pairs: &[(i32, &[i16], &[i16])], out: &mut [i16], cols: Range<usize>) {
     assert!(available());
@@ -56,6 +67,23 @@ pub(super) fn vertical(pairs: &[(i32, &[i16], &[i16])], out: &mut [i16], cols: R
     // SAFETY: the features were checked; every row and `out` cover `cols` (asserted).
     unsafe {
         vertical_avx512(pairs, &mut out[cols.start..cols.end], cols.start)
+    }
+}
+
+/// The vertical pass over rows of stored levels (`u8` [`super::kernel::Tap`]); only called
+/// when [`available`].
+pub(super) fn vertical_levels(pairs: &[(i32, &[u8], &[u8])], out: &mut [i16], cols: Range<usize>) {
+    assert!(available());
+    assert!(cols.end <= out.len());
+    assert!(
+        pairs
+            .iter()
+            .all(|(_, a, b)| a.len() >= cols.end && b.len() >= cols.end)
+    );
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: the features were checked; every row and `out` cover `cols` (asserted).
+    unsafe {
+        vertical_levels_avx512(pairs, &mut out[cols.start..cols.end], cols.start)
     }
 }
 
@@ -106,6 +134,33 @@ unsafe fn decode_avx512(table: &DecodeTable, src: &[u8], out: &mut [i16]) {
         }
         for (o, &s) in out[x..].iter_mut().zip(&src[x..]) {
             *o = table.samples[usize::from(s)];
+        }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512bw,avx512vl")]
+unsafe fn encode_avx512(table: &[u8], src: &[i16], out: &mut [u8]) {
+    let top = _mm512_set1_epi32((table.len() - 1 - ENCODE_PAD) as i32);
+    let zero = _mm512_setzero_si512();
+    let n = src.len();
+    // SAFETY (all loads and stores below): loads and stores are masked to the `left` samples
+    // from `x < n`; the gather's indices are clamped to `0..=top`, and it reads 4 bytes from
+    // each, which the table's padding covers.
+    unsafe {
+        let mut x = 0;
+        while x < n {
+            let left = n - x;
+            let mask: __mmask16 = if left >= 16 { !0 } else { (1u16 << left) - 1 };
+            let v = _mm512_cvtepi16_epi32(_mm256_maskz_loadu_epi16(mask, src.as_ptr().add(x)));
+            let v = _mm512_min_epi32(_mm512_max_epi32(v, zero), top);
+            let g = _mm512_mask_i32gather_epi32::<1>(zero, mask, v, table.as_ptr().cast());
+            _mm_mask_storeu_epi8(
+                out.as_mut_ptr().add(x).cast(),
+                mask,
+                _mm512_cvtepi32_epi8(g),
+            );
+            x += 16;
         }
     }
 }
@@ -164,17 +219,73 @@ unsafe fn vertical_avx512(pairs: &[(i32, &[i16], &[i16])], out: &mut [i16], star
     }
 }
 
+/// 64 levels of two rows at a time: the bytes of the two rows interleaved (`vpunpck*bw`), then
+/// widened with zeros into the 16-bit pairs `vpdpwssd` multiplies, six permutes per 64 samples
+/// of a tap pair where decoded rows need four, but half the bytes to load and no decoding.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx512bw,avx512vnni")]
+unsafe fn vertical_levels_avx512(pairs: &[(i32, &[u8], &[u8])], out: &mut [i16], start: usize) {
+    const BITS: u32 = SHIFT - LEVEL_SHIFT;
+    let n = out.len();
+    let round = _mm512_set1_epi32(1 << (BITS - 1));
+    let zero = _mm512_setzero_si512();
+    let pack = |lo: __m512i, hi: __m512i| {
+        _mm512_packs_epi32(
+            _mm512_srai_epi32::<{ BITS }>(lo),
+            _mm512_srai_epi32::<{ BITS }>(hi),
+        )
+    };
+    // 128-bit lane `l` of `pack(a0, a1)` holds samples 16l..16l+8, of `pack(a2, a3)` the next 8.
+    let first = _mm512_setr_epi64(0, 1, 8, 9, 2, 3, 10, 11);
+    let second = _mm512_setr_epi64(4, 5, 12, 13, 6, 7, 14, 15);
+    // SAFETY (all loads and stores below): every access is masked to the `left` samples from
+    // `x < n`; rows are read from `start`, and every row is at least `start + n` long.
+    unsafe {
+        let mut x = 0;
+        while x < n {
+            let left = n - x;
+            let mask: __mmask64 = if left >= 64 { !0 } else { (1u64 << left) - 1 };
+            let mut a = [round; 4];
+            for &(w, r0, r1) in pairs {
+                let w = _mm512_set1_epi32(w);
+                let u = _mm512_maskz_loadu_epi8(mask, r0.as_ptr().add(start + x).cast());
+                let v = _mm512_maskz_loadu_epi8(mask, r1.as_ptr().add(start + x).cast());
+                let (lo, hi) = (_mm512_unpacklo_epi8(u, v), _mm512_unpackhi_epi8(u, v));
+                a[0] = _mm512_dpwssd_epi32(a[0], _mm512_unpacklo_epi8(lo, zero), w);
+                a[1] = _mm512_dpwssd_epi32(a[1], _mm512_unpackhi_epi8(lo, zero), w);
+                a[2] = _mm512_dpwssd_epi32(a[2], _mm512_unpacklo_epi8(hi, zero), w);
+                a[3] = _mm512_dpwssd_epi32(a[3], _mm512_unpackhi_epi8(hi, zero), w);
+            }
+            let (p0, p1) = (pack(a[0], a[1]), pack(a[2], a[3]));
+            let dst = out.as_mut_ptr().add(x);
+            let low: __mmask32 = if left >= 32 { !0 } else { (1u32 << left) - 1 };
+            _mm512_mask_storeu_epi16(dst, low, _mm512_permutex2var_epi64(p0, first, p1));
+            if left > 32 {
+                let high: __mmask32 = if left >= 64 {
+                    !0
+                } else {
+                    (1u32 << (left - 32)) - 1
+                };
+                let v = _mm512_permutex2var_epi64(p0, second, p1);
+                _mm512_mask_storeu_epi16(dst.add(32), high, v);
+            }
+            x += 64;
+        }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512bw,avx512vl,avx512vnni")]
 unsafe fn horizontal_avx512<const C: usize>(h: &Horizontal<C>, src: &[i16], out: &mut [i16]) {
     let taps = Horizontal::<C>::TAPS;
-    // SAFETY (all loads below): the permute and weight registers are 32-sample arrays; a group
-    // starts at a pixel of the row (the table reads only inside it) and its 32 samples end
-    // within the padding.
+    // SAFETY (all loads and stores below): the permute and weight registers are 32-sample
+    // arrays; a group starts at a pixel of the row (the table reads only inside it) and its 32
+    // samples end within the padding; the stores of four RGB outputs are masked to their 12
+    // samples, which `o + 4 <= dst_len` keeps inside `out`.
     unsafe {
         let permute = _mm512_loadu_si512(h.permute.as_ptr().cast());
         let round = _mm_set1_epi32(1 << (SHIFT - 1));
-        for (o, px) in out.chunks_exact_mut(C).enumerate() {
+        let sum = |o: usize| {
             let first = h.first(o);
             let mut acc = _mm512_setzero_si512();
             for (g, w) in h.weights[h.offsets[o]..h.offsets[o + 1]].iter().enumerate() {
@@ -182,6 +293,38 @@ unsafe fn horizontal_avx512<const C: usize>(h: &Horizontal<C>, src: &[i16], out:
                 let v = _mm512_permutexvar_epi16(permute, v);
                 acc = _mm512_dpwssd_epi32(acc, v, _mm512_loadu_si512(w.as_ptr().cast()));
             }
+            acc
+        };
+        let dst_len = h.axis().dst_len();
+        let mut o = 0;
+        if C == 3 {
+            // Four outputs at a time: their lane quadruples reduced together (six 128-bit lane
+            // shuffles and three adds for four outputs, where one alone takes two and two),
+            // and stored as one masked store of 12 samples.
+            let round = _mm512_set1_epi32(1 << (SHIFT - 1));
+            // (R, G, B, unused) of four pixels → their 12 samples first.
+            let rgb = _mm256_setr_epi16(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, 3, 7, 11, 15);
+            while o + 4 <= dst_len {
+                let [a0, a1, a2, a3] = [sum(o), sum(o + 1), sum(o + 2), sum(o + 3)];
+                let pairs = |p: __m512i, q: __m512i| {
+                    _mm512_add_epi32(
+                        _mm512_shuffle_i64x2::<0x44>(p, q),
+                        _mm512_shuffle_i64x2::<0xEE>(p, q),
+                    )
+                };
+                let (s01, s23) = (pairs(a0, a1), pairs(a2, a3));
+                let total = _mm512_add_epi32(
+                    _mm512_shuffle_i64x2::<0x88>(s01, s23),
+                    _mm512_shuffle_i64x2::<0xDD>(s01, s23),
+                );
+                let r = _mm512_srai_epi32::<{ SHIFT }>(_mm512_add_epi32(total, round));
+                let v = _mm256_permutexvar_epi16(rgb, _mm512_cvtsepi32_epi16(r));
+                _mm256_mask_storeu_epi16(out.as_mut_ptr().add(o * C), 0x0fff, v);
+                o += 4;
+            }
+        }
+        for (o, px) in out.chunks_exact_mut(C).enumerate().skip(o) {
+            let acc = sum(o);
             if C == 1 {
                 let sum = _mm512_reduce_add_epi32(acc);
                 let v = _mm_cvtsi128_si32(_mm_packs_epi32(

@@ -6,7 +6,10 @@
 //! vector code is checked against, and what runs on other CPUs.
 //!
 //! * [`decode`]: stored levels → working samples through the 256-entry table.
-//! * [`Vertical`]: `out[x] = Σ w_k · row_k[x]`, rounded: contiguous runs of rows.
+//! * [`encode`]: working samples → stored levels through a table over the clamped range
+//!   (linear light; a gather of 16 at a time in the vector form).
+//! * [`Vertical`]: `out[x] = Σ w_k · row_k[x]`, rounded: contiguous runs of rows, of working
+//!   samples or (stored sRGB values) of the stored levels themselves ([`Tap`]).
 //! * [`Horizontal`]: `out[o][c] = Σ w_k · src[first_o + k][c]`, rounded, for 1- and 3-channel
 //!   rows.
 //!
@@ -16,7 +19,7 @@ use std::ops::Range;
 use std::sync::OnceLock;
 
 use super::avx512;
-use super::table::{DecodeTable, FixedAxis, SHIFT};
+use super::table::{DecodeTable, FixedAxis, LEVEL_SHIFT, SHIFT};
 
 /// Samples past the end of a row the horizontal pass may read: its vector loads take 32
 /// samples from a group's first pixel. They are multiplied by zero weights.
@@ -28,9 +31,37 @@ pub(crate) fn vectorised() -> bool {
     *AVAILABLE.get_or_init(avx512::available)
 }
 
-/// `Σ` rounded and saturated as the passes store it.
-fn round(sum: i32) -> i16 {
-    ((sum + (1 << (SHIFT - 1))) >> SHIFT).clamp(i32::from(i16::MIN), i32::from(i16::MAX)) as i16
+/// `Σ` of `shift` fraction bits rounded and saturated as the passes store it.
+fn round(sum: i32, shift: u32) -> i16 {
+    ((sum + (1 << (shift - 1))) >> shift).clamp(i32::from(i16::MIN), i32::from(i16::MAX)) as i16
+}
+
+/// A sample type the vertical pass reads rows of.
+pub(crate) trait Tap: Copy + Into<i32> + Sync {
+    /// Fraction bits of `Σ w · sample` over the working samples the pass writes.
+    const SHIFT: u32;
+    /// The vector form of [`Vertical::apply`].
+    fn vector(pairs: &[(i32, &[Self], &[Self])], out: &mut [i16], cols: Range<usize>);
+}
+
+/// Working samples (decoded rows).
+impl Tap for i16 {
+    const SHIFT: u32 = SHIFT;
+    fn vector(pairs: &[(i32, &[i16], &[i16])], out: &mut [i16], cols: Range<usize>) {
+        avx512::vertical(pairs, out, cols);
+    }
+}
+
+/// Stored levels of an image filtered on its stored sRGB values, read straight from the
+/// source: their working value is `level · 2^LEVEL_SHIFT` ([`super::Codec8`]), so
+/// `Σ w · level` has `SHIFT - LEVEL_SHIFT` fraction bits of a working sample, and the rounded
+/// result is bit for bit the one of the decoded rows. This saves decoding: a shrink reads each
+/// source row about six times, from the cache, as bytes.
+impl Tap for u8 {
+    const SHIFT: u32 = SHIFT - LEVEL_SHIFT;
+    fn vector(pairs: &[(i32, &[u8], &[u8])], out: &mut [i16], cols: Range<usize>) {
+        avx512::vertical_levels(pairs, out, cols);
+    }
 }
 
 /// Working samples of the stored levels `src` into `out` (same length).
@@ -49,20 +80,42 @@ fn decode_reference(table: &DecodeTable, src: &[u8], out: &mut [i16]) {
     }
 }
 
+/// The levels of working samples `src` into `out` (same length) through `table`, the level of
+/// each sample in `0..=top` (`top = table.len() - 1 - ENCODE_PAD`; samples outside clamp).
+pub(crate) fn encode(table: &[u8], src: &[i16], out: &mut [u8]) {
+    assert_eq!(src.len(), out.len(), "one level per sample");
+    assert!(table.len() > ENCODE_PAD, "a padded table");
+    if vectorised() {
+        avx512::encode(table, src, out);
+    } else {
+        encode_reference(table, src, out);
+    }
+}
+
+/// Bytes after the last entry of an [`encode`] table: the vector form reads 4 bytes per entry.
+pub(crate) const ENCODE_PAD: usize = 3;
+
+fn encode_reference(table: &[u8], src: &[i16], out: &mut [u8]) {
+    let top = (table.len() - 1 - ENCODE_PAD) as i32;
+    for (o, &v) in out.iter_mut().zip(src) {
+        *o = table[i32::from(v).clamp(0, top) as usize];
+    }
+}
+
 /// One output row of the vertical pass: `(weight, row)` taps without their zero weights, also
 /// packed in pairs for the vector form (the weights of a pair in one i32, low half first; an
 /// odd tap pairs with itself at weight 0). Built once per output row and applied to column
 /// ranges, so a group of rows can be computed block by block while the block is in L1.
 #[derive(Debug)]
-pub(crate) struct Vertical<'r> {
-    taps: Vec<(i16, &'r [i16])>,
-    pairs: Vec<(i32, &'r [i16], &'r [i16])>,
+pub(crate) struct Vertical<'r, T> {
+    taps: Vec<(i16, &'r [T])>,
+    pairs: Vec<(i32, &'r [T], &'r [T])>,
 }
 
-impl<'r> Vertical<'r> {
+impl<'r, T: Tap> Vertical<'r, T> {
     /// The row `Σ w · row` over `taps`.
-    pub(crate) fn new(taps: impl Iterator<Item = (i16, &'r [i16])>) -> Vertical<'r> {
-        let taps: Vec<(i16, &[i16])> = taps.filter(|&(w, _)| w != 0).collect();
+    pub(crate) fn new(taps: impl Iterator<Item = (i16, &'r [T])>) -> Vertical<'r, T> {
+        let taps: Vec<(i16, &[T])> = taps.filter(|&(w, _)| w != 0).collect();
         let pairs = if vectorised() {
             taps.chunks(2)
                 .map(|p| {
@@ -86,7 +139,7 @@ impl<'r> Vertical<'r> {
         if self.pairs.is_empty() {
             self.apply_reference(out, cols);
         } else {
-            avx512::vertical(&self.pairs, out, cols);
+            T::vector(&self.pairs, out, cols);
         }
     }
 
@@ -95,9 +148,9 @@ impl<'r> Vertical<'r> {
             let sum: i32 = self
                 .taps
                 .iter()
-                .map(|&(w, row)| i32::from(w) * i32::from(row[x]))
+                .map(|&(w, row)| i32::from(w) * row[x].into())
                 .sum();
-            out[x] = round(sum);
+            out[x] = round(sum, T::SHIFT);
         }
     }
 }
@@ -201,7 +254,7 @@ impl<const C: usize> Horizontal<C> {
                     .enumerate()
                     .map(|(k, &w)| i32::from(w) * i32::from(src[(first + k) * C + c]))
                     .sum();
-                *v = round(sum);
+                *v = round(sum, SHIFT);
             }
         }
     }
@@ -239,12 +292,15 @@ mod tests {
         assert_eq!(fast, reference);
     }
 
-    #[test]
-    fn vertical_forms_agree() {
+    /// The vertical forms agree on rows of `T` made from `samples` by `sample`.
+    fn vertical_agrees<T: Tap + std::fmt::Debug + Default + PartialEq>(sample: fn(i16) -> T) {
         for taps in [1, 2, 5, 12, 25] {
-            for width in [1, 31, 32, 33, 64, 100, 3 * 1024 + 7] {
-                let rows: Vec<Vec<i16>> = (0..taps)
-                    .map(|k| samples(width, 7 + k as u64 * 131))
+            for width in [1, 31, 32, 33, 63, 64, 65, 100, 3 * 1024 + 7] {
+                let rows: Vec<Vec<T>> = (0..taps)
+                    .map(|k| {
+                        let row = samples(width, 7 + k as u64 * 131);
+                        row.into_iter().map(sample).collect()
+                    })
                     .collect();
                 let weights = samples(taps, 99);
                 let v = Vertical::new(
@@ -260,12 +316,36 @@ mod tests {
                     v.apply_reference(&mut reference, cols.clone());
                     assert_eq!(fast, reference, "{taps} taps, width {width}, {cols:?}");
                     assert!(
-                        fast[..cols.start].iter().all(|&s| s == 0),
+                        fast[..cols.start].iter().all(|&s| s == 0)
+                            && fast[cols.end..].iter().all(|&s| s == 0),
                         "outside untouched"
                     );
                 }
             }
         }
+    }
+
+    #[test]
+    fn encode_forms_agree_and_clamp() {
+        let mut table: Vec<u8> = (0..=1000).map(|v| (v * 7 % 256) as u8).collect();
+        table.extend([0; ENCODE_PAD]);
+        for n in [0, 1, 15, 16, 17, 100, 3 * 1024 + 5] {
+            let src: Vec<i16> = samples(n, n as u64 + 3).iter().map(|&s| s / 20).collect();
+            let mut fast = vec![0; n];
+            let mut reference = vec![0; n];
+            encode(&table, &src, &mut fast);
+            encode_reference(&table, &src, &mut reference);
+            assert_eq!(fast, reference, "{n} samples");
+        }
+        let mut ends = [9u8; 3];
+        encode(&table, &[-5, 1000, 30000], &mut ends);
+        assert_eq!(ends, [table[0], table[1000], table[1000]]);
+    }
+
+    #[test]
+    fn vertical_forms_agree_on_samples_and_levels() {
+        vertical_agrees::<i16>(|s| s);
+        vertical_agrees::<u8>(|s| s as u8);
     }
 
     fn horizontal_agrees<const C: usize>() {
@@ -297,11 +377,13 @@ mod tests {
 
     #[test]
     fn rounding_is_half_up_and_saturates() {
-        assert_eq!(round(8192), 1);
-        assert_eq!(round(8191), 0);
-        assert_eq!(round(-8192), 0);
-        assert_eq!(round(-8193), -1);
-        assert_eq!(round(i32::MAX / 2), i16::MAX);
-        assert_eq!(round(i32::MIN / 2), i16::MIN);
+        assert_eq!(round(8192, SHIFT), 1);
+        assert_eq!(round(8191, SHIFT), 0);
+        assert_eq!(round(-8192, SHIFT), 0);
+        assert_eq!(round(-8193, SHIFT), -1);
+        assert_eq!(round(128, 8), 1);
+        assert_eq!(round(127, 8), 0);
+        assert_eq!(round(i32::MAX / 2, SHIFT), i16::MAX);
+        assert_eq!(round(i32::MIN / 2, SHIFT), i16::MIN);
     }
 }

@@ -11,6 +11,10 @@
 //! streaming through a [`Ring`], one order of passes chosen by an estimate of its cost. The
 //! estimate differs: a vertical tap here costs a tenth of a horizontal one (the horizontal
 //! pass reduces each output's register to its channels), so shrinking filters columns first.
+//! Filtering the stored sRGB values, that first pass reads the source bytes themselves (their
+//! working values are `level · 64`, a shift folded into the rounding): the 48 MiB of a 4096²
+//! RGB source are read once from memory and never decoded or copied, as `fast_image_resize`
+//! does; in linear light they are decoded once into the ring.
 
 mod avx512;
 mod avx512_footprint;
@@ -167,8 +171,9 @@ impl<const C: usize> Job<'_, C> {
             });
     }
 
-    /// The vertical pass first, over decoded source rows in the ring, [`GROUP`] output rows at
-    /// a time column block by column block, each result then filtered by `h`.
+    /// The vertical pass first, [`GROUP`] output rows at a time column block by column block,
+    /// each result then filtered by `h`. Its rows are the source's own when the working samples
+    /// are the stored levels ([`Codec8::levels`]), decoded source rows in a ring otherwise.
     fn vertical_first(&self, h: &Horizontal<C>, y: &AxisWeights, fy: &FixedAxis, out: &mut [u8]) {
         let stride = h.axis().dst_len() * C;
         let width = self.src_w * C;
@@ -177,23 +182,28 @@ impl<const C: usize> Job<'_, C> {
             .enumerate()
             .for_each(|(t, chunk)| {
                 let outputs = t * task..t * task + chunk.len() / stride;
-                let mut ring = Ring::new(y, outputs.clone(), staggered(width), GROUP, BAND, 0i16);
+                let mut ring = (!self.codec.levels)
+                    .then(|| Ring::new(y, outputs.clone(), staggered(width), GROUP, BAND, 0i16));
                 let mut columns: Vec<Vec<i16>> = (0..GROUP).map(|_| self.padded()).collect();
                 let mut filtered = vec![0; stride];
                 for (g, rows) in chunk.chunks_mut(GROUP * stride).enumerate() {
                     let o0 = outputs.start + g * GROUP;
                     let group = o0..o0 + rows.len() / stride;
-                    while let Some(band) = ring.next_band(group.clone(), BAND) {
-                        for j in band.clone() {
-                            self.decode(ring.source_row(j), ring.slot_mut(j));
+                    match ring.as_mut() {
+                        Some(ring) => {
+                            while let Some(band) = ring.next_band(group.clone(), BAND) {
+                                for j in band.clone() {
+                                    self.decode(ring.source_row(j), ring.slot_mut(j));
+                                }
+                                ring.mark_ready(band.end);
+                            }
+                            let ring = &*ring;
+                            let sums: Vec<_> = group.map(|o| vertical_taps(fy, o, ring)).collect();
+                            by_blocks(&sums, &mut columns, width);
                         }
-                        ring.mark_ready(band.end);
-                    }
-                    let sums: Vec<Vertical> = group.map(|o| vertical_taps(fy, o, &ring)).collect();
-                    for x0 in (0..width).step_by(BLOCK) {
-                        let cols = x0..(x0 + BLOCK).min(width);
-                        for (sum, column) in sums.iter().zip(&mut columns) {
-                            sum.apply(column, cols.clone());
+                        None => {
+                            let sums: Vec<_> = group.map(|o| self.level_taps(fy, o)).collect();
+                            by_blocks(&sums, &mut columns, width);
                         }
                     }
                     for (column, out_row) in columns.iter().zip(rows.chunks_exact_mut(stride)) {
@@ -202,6 +212,33 @@ impl<const C: usize> Job<'_, C> {
                     }
                 }
             });
+    }
+
+    /// The taps of output row `o` of the vertical table `y` over the source rows as stored.
+    fn level_taps(&self, y: &FixedAxis, o: usize) -> Vertical<'_, u8> {
+        let (first, w) = y.taps(o);
+        let n = self.src_w * C;
+        Vertical::new(w.iter().enumerate().map(move |(k, &w)| {
+            let r = first + k;
+            (
+                w,
+                if w == 0 {
+                    &[][..]
+                } else {
+                    &self.src[r * n..(r + 1) * n]
+                },
+            )
+        }))
+    }
+}
+
+/// `sums` (one per output row of a group) into `columns`, [`BLOCK`] samples of `width` at a time.
+fn by_blocks<T: kernel::Tap>(sums: &[Vertical<'_, T>], columns: &mut [Vec<i16>], width: usize) {
+    for x0 in (0..width).step_by(BLOCK) {
+        let cols = x0..(x0 + BLOCK).min(width);
+        for (sum, column) in sums.iter().zip(columns.iter_mut()) {
+            sum.apply(column, cols.clone());
+        }
     }
 }
 
@@ -225,7 +262,7 @@ fn staggered(samples: usize) -> usize {
 }
 
 /// The taps of output row `o` of the vertical table `y`, over the rows in `ring`.
-fn vertical_taps<'r>(y: &FixedAxis, o: usize, ring: &'r Ring<i16>) -> Vertical<'r> {
+fn vertical_taps<'r>(y: &FixedAxis, o: usize, ring: &'r Ring<i16>) -> Vertical<'r, i16> {
     let (first, w) = y.taps(o);
     Vertical::new(
         w.iter()

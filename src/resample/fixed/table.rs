@@ -17,12 +17,15 @@ use std::sync::OnceLock;
 
 use super::super::transfer::Colorspace;
 use super::super::weights::{AxisWeights, give_residue};
+use super::kernel::{self, ENCODE_PAD};
 use crate::color::srgb;
 
 /// Fraction bits of the weights: the weights of an output sum to `ONE`.
 pub(crate) const SHIFT: u32 = 14;
 /// The fixed-point 1.0 of weights and of linear samples.
 pub(crate) const ONE: i32 = 1 << SHIFT;
+/// The stored sRGB values' working samples are `level << LEVEL_SHIFT` (255 → 16320).
+pub(crate) const LEVEL_SHIFT: u32 = 6;
 
 /// One axis's weights as integers summing to [`ONE`]: output `o` reads `weights[offsets[o]..]`
 /// from source index `firsts[o]`.
@@ -114,8 +117,12 @@ impl DecodeTable {
 pub(crate) struct Codec8 {
     /// The working value of each stored level.
     pub(crate) decode: DecodeTable,
-    /// The stored level of each working value in `0..=ENCODE_MAX` (larger ones clamp to it).
+    /// The stored level of each working value in `0..=ENCODE_MAX` (larger ones clamp to it),
+    /// then [`ENCODE_PAD`] unused bytes.
     encode: Vec<u8>,
+    /// Whether the working samples are the stored levels `level << LEVEL_SHIFT` (filtering
+    /// the stored sRGB values): rows can then be read as levels, and encoding is arithmetic.
+    pub(crate) levels: bool,
 }
 
 /// The largest working value the encoding table holds: 1.0 for linear light (and above every
@@ -139,8 +146,9 @@ impl Codec8 {
         let top = usize::from(ENCODE_MAX.unsigned_abs());
         match colorspace {
             Colorspace::Srgb => Codec8 {
-                decode: DecodeTable::new(std::array::from_fn(|k| (k as i16) << 6)),
-                encode: (0..=top).map(|v| ((v + 32) >> 6).min(255) as u8).collect(),
+                decode: DecodeTable::new(std::array::from_fn(|k| (k as i16) << LEVEL_SHIFT)),
+                encode: (0..=top as i32).map(level).chain([0; ENCODE_PAD]).collect(),
+                levels: true,
             },
             Colorspace::Linear => Codec8 {
                 decode: DecodeTable::new(std::array::from_fn(|k| {
@@ -148,15 +156,22 @@ impl Codec8 {
                 })),
                 encode: (0..=top)
                     .map(|v| (srgb::encode64(v as f64 / f64::from(ONE)) * 255.0).round() as u8)
+                    .chain([0; ENCODE_PAD])
                     .collect(),
+                levels: false,
             },
         }
     }
 
     /// The stored level of working values `src` into `out`, clamped to `0..=255`.
     pub(crate) fn encode_row(&self, src: &[i16], out: &mut [u8]) {
-        for (o, &v) in out.iter_mut().zip(src) {
-            *o = self.encode(i32::from(v));
+        if self.levels {
+            // The table's arithmetic, which the compiler vectorises (a table lookup it cannot).
+            for (o, &v) in out.iter_mut().zip(src) {
+                *o = level(i32::from(v).clamp(0, i32::from(ENCODE_MAX)));
+            }
+        } else {
+            kernel::encode(&self.encode, src, out);
         }
     }
 
@@ -165,6 +180,12 @@ impl Codec8 {
     pub(crate) fn encode(&self, v: i32) -> u8 {
         self.encode[v.clamp(0, i32::from(ENCODE_MAX)) as usize]
     }
+}
+
+/// The nearest stored level of the working sample `v` (`0..=ENCODE_MAX`) of a stored value.
+#[inline(always)]
+fn level(v: i32) -> u8 {
+    ((v + (1 << (LEVEL_SHIFT - 1))) >> LEVEL_SHIFT).min(255) as u8
 }
 
 /// Table shapes the tests cover: shrinking and enlarging 4x, odd small ratios, and extremes
