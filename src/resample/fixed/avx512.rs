@@ -56,13 +56,7 @@ pub(super) fn encode(table: &[u8], src: &[i16], out: &mut [u8]) {
 
 /// [`super::kernel::Vertical::apply`] on taps packed in pairs; only called when [`available`].
 pub(super) fn vertical(pairs: &[(i32, &[i16], &[i16])], out: &mut [i16], cols: Range<usize>) {
-    assert!(available());
-    assert!(cols.end <= out.len());
-    assert!(
-        pairs
-            .iter()
-            .all(|(_, a, b)| a.len() >= cols.end && b.len() >= cols.end)
-    );
+    check_vertical(pairs, out, &cols);
     #[cfg(target_arch = "x86_64")]
     // SAFETY: the features were checked; every row and `out` cover `cols` (asserted).
     unsafe {
@@ -73,6 +67,17 @@ pub(super) fn vertical(pairs: &[(i32, &[i16], &[i16])], out: &mut [i16], cols: R
 /// The vertical pass over rows of stored levels (`u8` [`super::kernel::Tap`]); only called
 /// when [`available`].
 pub(super) fn vertical_levels(pairs: &[(i32, &[u8], &[u8])], out: &mut [i16], cols: Range<usize>) {
+    check_vertical(pairs, out, &cols);
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: the features were checked; every row and `out` cover `cols` (asserted).
+    unsafe {
+        vertical_levels_avx512(pairs, &mut out[cols.start..cols.end], cols.start)
+    }
+}
+
+/// What the vertical forms' safety rests on: the features, and `out` and every row covering
+/// `cols`.
+fn check_vertical<T>(pairs: &[(i32, &[T], &[T])], out: &[i16], cols: &Range<usize>) {
     assert!(available());
     assert!(cols.end <= out.len());
     assert!(
@@ -80,11 +85,6 @@ pub(super) fn vertical_levels(pairs: &[(i32, &[u8], &[u8])], out: &mut [i16], co
             .iter()
             .all(|(_, a, b)| a.len() >= cols.end && b.len() >= cols.end)
     );
-    #[cfg(target_arch = "x86_64")]
-    // SAFETY: the features were checked; every row and `out` cover `cols` (asserted).
-    unsafe {
-        vertical_levels_avx512(pairs, &mut out[cols.start..cols.end], cols.start)
-    }
 }
 
 /// [`Horizontal::filter`]; only called when [`available`].
