@@ -474,6 +474,17 @@ mod tests {
     use crate::dither::palette::Palette;
     use crate::dither::space::{Colorspace, Space};
 
+    /// Every classic kernel with its name, then the custom kernel `text`, named `name`.
+    fn every_kernel_and<'a>(name: &'a str, text: &str) -> impl Iterator<Item = (Kernel, &'a str)> {
+        let Ok(Matrix::Diffusion(custom)) = parse_matrix(name, text) else {
+            panic!("{name} parses")
+        };
+        ErrorDiffusion::ALL
+            .into_iter()
+            .map(|(k, name)| (k.kernel(), name))
+            .chain([(custom, name)])
+    }
+
     #[test]
     fn the_wavefront_is_bit_identical_to_one_thread() {
         let mut rng = StdRng::seed_from_u64(9);
@@ -491,14 +502,7 @@ mod tests {
         let search = NearestSearch::new(&palette, Space::default());
         // Beyond the classic kernels' reach: the widest window.
         let wide = "diffusion 40\n- - - * 6 3 2\n1 2 3 4 3 2 1\n1 1 2 2 2 1 1\n- - 1 1 1 - -";
-        let Ok(Matrix::Diffusion(wide)) = parse_matrix("wide", wide) else {
-            panic!("the wide kernel parses")
-        };
-        let kernels = ErrorDiffusion::ALL
-            .into_iter()
-            .map(|(k, name)| (k.kernel(), name))
-            .chain([(wide, "wide")]);
-        for (kernel, name) in kernels {
+        for (kernel, name) in every_kernel_and("wide", wide) {
             let run = |threads| {
                 let mut out = vec![0u16; (width * height) as usize];
                 diffuse_on(&work, &search, &kernel, false, 0.9, threads, &mut out);
@@ -568,14 +572,7 @@ mod tests {
             ["2"; 8].join(" "),
             vec![format!("{}\n", ["1"; 17].join(" ")); 8].concat()
         );
-        let Ok(Matrix::Diffusion(widest)) = parse_matrix("widest", &widest) else {
-            panic!("the widest kernel parses")
-        };
-        let kernels = ErrorDiffusion::ALL
-            .into_iter()
-            .map(|(k, name)| (k.kernel(), name))
-            .chain([(widest, "widest")]);
-        for (kernel, name) in kernels {
+        for (kernel, name) in every_kernel_and("widest", &widest) {
             let mut out = vec![0u16; (width * height) as usize];
             diffuse_on(&work, &search, &kernel, false, 0.8, 2, &mut out);
             assert!(out == plain(&work, &search, &kernel, 0.8), "{name}");
