@@ -4,13 +4,14 @@
 //!
 //! Error lives in the working space (linear light by default, so the light of an area is kept),
 //! in f32. While a row is diffused, the error it hands on stays in registers: a window per
-//! kernel row of the columns the current pixel reaches, which slides one column per pixel and
-//! adds its leaving column to a ring of error rows (the rows below, padded by the kernel's
+//! kernel row of the columns the current pixel reaches, which slides one column per pixel. A
+//! column enters the window from a ring of error rows (the rows below, padded by the kernel's
 //! reach, so the loop has no edge cases: error pushed past the left or right edge falls into
-//! the padding and is dropped, as in every classic implementation). Each pixel then makes one
-//! memory write per kernel row below instead of three per tap, and its successor's error comes
-//! from a register instead of a store and reload on the loop's critical path (the loop ran
-//! 20–25 % faster, measured on the 4096² photo). Kernels are fixed-size arrays per reach
+//! the padding and is dropped, as in every classic implementation) and leaves it back to the
+//! ring, so each pixel makes one load and one store per kernel row instead of a load, an add
+//! and a store per tap and channel, and its successor's error comes from a register instead of
+//! a store and reload on the loop's critical path (0.88× the old loop's time on one thread,
+//! 0.91× on two, on the 4096² photo; BENCHMARKS.md). Kernels are fixed-size arrays per reach
 //! ([`Window`]), so the windows unroll. The accumulated value is clamped to one unit around
 //! the cube ([`OVERSHOOT`]), so error cannot run away where the palette does not reach.
 //!
