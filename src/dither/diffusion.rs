@@ -10,8 +10,8 @@
 //! the padding and is dropped, as in every classic implementation) and leaves it back to the
 //! ring, so each pixel makes one load and one store per kernel row instead of a load, an add
 //! and a store per tap and channel, and its successor's error comes from a register instead of
-//! a store and reload on the loop's critical path (0.88× the old loop's time on one thread,
-//! 0.91× on two, on the 4096² photo; BENCHMARKS.md). Kernels are fixed-size arrays per reach
+//! a store and reload on the loop's critical path (0.88–0.94× the old loop's time on the
+//! 4096² photo, on one and two threads; BENCHMARKS.md). Kernels are fixed-size arrays per reach
 //! ([`Window`]), so the windows unroll. The accumulated value is clamped to one unit around
 //! the cube ([`OVERSHOOT`]), so error cannot run away where the palette does not reach.
 //!
