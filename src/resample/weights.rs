@@ -23,6 +23,14 @@
 //! f32 whatever order a kernel adds them in, scalar or vectorised. `e` is 24 for non-negative
 //! kernels and 23 for the Lanczos and sharp cubics (negative lobes make `Σ|w|` exceed 1).
 //! Transparent edges drop whole multiples, so what stays is still exact: 1 minus what fell out.
+//!
+//! **Shared windows.** An output whose window lies inside the axis and whose kernel arguments
+//! are bit for bit an earlier output's gets that output's weights without recomputing them:
+//! every interior output of an integer ratio (a 4096 → 1024 shrink computes one), and one per
+//! period of the other exact ratios. The key is the arguments themselves, not the phase, so the
+//! table is exactly the one computed output by output.
+
+use std::collections::HashMap;
 
 use super::edge::Edge;
 use super::filter::Filter;
@@ -67,8 +75,21 @@ impl AxisWeights {
         filter: Filter,
         edge: Edge,
         src_len: usize,
+        window: (f64, f64),
+        dst_len: usize,
+    ) -> AxisWeights {
+        AxisWeights::build(filter, edge, src_len, window, dst_len, true)
+    }
+
+    /// [`AxisWeights::for_window`], sharing the weights of identical interior windows when
+    /// `share` (the tests compare with the table computed output by output).
+    fn build(
+        filter: Filter,
+        edge: Edge,
+        src_len: usize,
         (start, extent): (f64, f64),
         dst_len: usize,
+        share: bool,
     ) -> AxisWeights {
         assert!(src_len > 0 && dst_len > 0, "axes have at least one sample");
         assert!(
@@ -89,25 +110,32 @@ impl AxisWeights {
         };
         table.offsets.push(0);
         let mut folded = Vec::new();
+        // Interior windows already computed, by their arguments' bits: the offset of their
+        // first kept tap and their range in `coeffs`.
+        let mut computed: HashMap<Vec<u64>, (usize, std::ops::Range<usize>)> = HashMap::new();
+        let mut key = Vec::new();
         for o in 0..dst_len {
             let center = start + (o as f64 + 0.5) * scale;
-            let (base, lost) = fold(filter, edge, center, stretch, src_len, &mut folded);
-            // The dropped weight takes part in the normalisation as one more entry, then goes.
-            folded.push(lost);
-            let mut q = unit_sum(&folded).expect("every kernel window has a positive sum");
-            q.pop();
-            let lead = q.iter().take_while(|&&w| w == 0.0).count();
-            let tail = q.iter().rev().take_while(|&&w| w == 0.0).count();
-            // A transparent edge can leave nothing but zeros (a kernel reaching millions of
-            // pixels out): keep one zero tap so every output still has a first index.
-            let kept = if lead == q.len() {
-                &q[..1]
-            } else {
-                &q[lead..q.len() - tail]
-            };
-            table.firsts.push(base + lead.min(q.len() - 1));
-            table.coeffs.extend_from_slice(kept);
+            let taps = RawTaps::new(filter, center, stretch);
+            let (lo, hi) = (*taps.indices.start(), *taps.indices.end());
+            let interior = share && lo >= 0 && hi < src_len as i64;
+            if interior {
+                key.clear();
+                key.extend(taps.indices().map(|i| taps.argument(i).to_bits()));
+                if let Some((lead, range)) = computed.get(&key) {
+                    table.firsts.push(lo as usize + lead);
+                    table.coeffs.extend_from_within(range.clone());
+                    table.offsets.push(table.coeffs.len());
+                    continue;
+                }
+            }
+            let from = table.coeffs.len();
+            let first = output(taps, edge, src_len, &mut folded, &mut table.coeffs);
+            table.firsts.push(first);
             table.offsets.push(table.coeffs.len());
+            if interior {
+                computed.insert(key.clone(), (first - lo as usize, from..table.coeffs.len()));
+            }
         }
         table
     }
@@ -185,6 +213,12 @@ impl RawTaps {
     pub fn indices(&self) -> std::ops::RangeInclusive<i64> {
         self.indices.clone()
     }
+
+    /// Where the kernel is evaluated for index `i`: the distance of its pixel centre from the
+    /// output's, in units of the stretched kernel (unused by point sampling).
+    fn argument(&self, i: i64) -> f64 {
+        (i as f64 + 0.5 - self.center) / self.stretch
+    }
 }
 
 impl Iterator for RawTaps {
@@ -195,25 +229,43 @@ impl Iterator for RawTaps {
         let w = if self.filter.is_point_sampling() {
             1.0
         } else {
-            self.filter
-                .eval((i as f64 + 0.5 - self.center) / self.stretch)
+            self.filter.eval(self.argument(i))
         };
         Some((i, w))
     }
 }
 
-/// Folds the raw taps around `center` into `out`, indexed from the returned base over in-range
-/// source indices; also returns the weight that fell outside a transparent edge.
-fn fold(
-    filter: Filter,
+/// Appends the normalised, trimmed weights of `taps` to `coeffs` and returns the source index
+/// of the first; `folded` is scratch space.
+fn output(
+    taps: RawTaps,
     edge: Edge,
-    center: f64,
-    stretch: f64,
     len: usize,
-    out: &mut Vec<f64>,
-) -> (usize, f64) {
+    folded: &mut Vec<f64>,
+    coeffs: &mut Vec<f32>,
+) -> usize {
+    let (base, lost) = fold(taps, edge, len, folded);
+    // The dropped weight takes part in the normalisation as one more entry, then goes.
+    folded.push(lost);
+    let mut q = unit_sum(folded).expect("every kernel window has a positive sum");
+    q.pop();
+    let lead = q.iter().take_while(|&&w| w == 0.0).count();
+    let tail = q.iter().rev().take_while(|&&w| w == 0.0).count();
+    // A transparent edge can leave nothing but zeros (a kernel reaching millions of pixels
+    // out): keep one zero tap so every output still has a first index.
+    if lead == q.len() {
+        coeffs.push(0.0);
+        base + lead - 1
+    } else {
+        coeffs.extend_from_slice(&q[lead..q.len() - tail]);
+        base + lead
+    }
+}
+
+/// Folds `taps` into `out`, indexed from the returned base over in-range source indices; also
+/// returns the weight that fell outside a transparent edge.
+fn fold(taps: RawTaps, edge: Edge, len: usize, out: &mut Vec<f64>) -> (usize, f64) {
     out.clear();
-    let taps = RawTaps::new(filter, center, stretch);
     let (lo, hi) = (*taps.indices().start(), *taps.indices().end());
     if lo >= 0 && hi < len as i64 {
         // The usual case: the whole window inside the axis, nothing to map.
@@ -307,6 +359,29 @@ mod tests {
         let backward = w.iter().rev().fold(0.0f32, |s, &v| s + v);
         let pairs: f32 = w.chunks(2).map(|p| p.iter().sum::<f32>()).sum();
         [forward, backward, pairs]
+    }
+
+    #[test]
+    fn shared_windows_give_the_table_computed_output_by_output() {
+        let windows = |src: usize| [(0.0, src as f64), (0.3, src as f64 * 0.61)];
+        let sizes = SIZES
+            .iter()
+            .copied()
+            .chain([(4096, 1000), (1000, 4096), (640, 480)]);
+        for (src, dst) in sizes {
+            for filter in Filter::ALL {
+                for edge in Edge::ALL {
+                    for window in windows(src) {
+                        let shared = AxisWeights::build(filter, edge, src, window, dst, true);
+                        let direct = AxisWeights::build(filter, edge, src, window, dst, false);
+                        assert_eq!(
+                            shared, direct,
+                            "{filter:?} {edge:?} {src}->{dst} {window:?}"
+                        );
+                    }
+                }
+            }
+        }
     }
 
     #[test]

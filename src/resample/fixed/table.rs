@@ -13,6 +13,8 @@
 //! nearest sRGB level of `v / 2^14` computed in f64 from `palette`'s curve, so every level comes
 //! back unchanged after decoding (tested for all 256).
 
+use std::collections::HashMap;
+use std::ops::Range;
 use std::sync::OnceLock;
 
 use super::super::transfer::Colorspace;
@@ -38,7 +40,8 @@ pub(crate) struct FixedAxis {
 }
 
 impl FixedAxis {
-    /// The fixed-point form of `table`.
+    /// The fixed-point form of `table`. Outputs with the same weights as an earlier one (all
+    /// the interior outputs of an integer ratio) reuse its integers instead of quantising again.
     pub(crate) fn new(table: &AxisWeights) -> FixedAxis {
         let mut fixed = FixedAxis {
             src_len: table.src_len(),
@@ -46,9 +49,20 @@ impl FixedAxis {
             offsets: vec![0],
             weights: Vec::with_capacity(table.tap_count()),
         };
+        let mut quantized: HashMap<Vec<u32>, Range<usize>> = HashMap::new();
+        let mut key = Vec::new();
         for taps in table.iter() {
             fixed.firsts.push(taps.first);
-            fixed.weights.extend(quantize(taps.weights));
+            key.clear();
+            key.extend(taps.weights.iter().map(|w| w.to_bits()));
+            let from = fixed.weights.len();
+            match quantized.get(&key) {
+                Some(range) => fixed.weights.extend_from_within(range.clone()),
+                None => {
+                    fixed.weights.extend(quantize(taps.weights));
+                    quantized.insert(key.clone(), from..fixed.weights.len());
+                }
+            }
             fixed.offsets.push(fixed.weights.len());
         }
         fixed
