@@ -279,19 +279,20 @@ unsafe fn vertical_levels_avx512(pairs: &[(i32, &[u8], &[u8])], out: &mut [i16],
 unsafe fn horizontal_avx512<const C: usize>(h: &Horizontal<C>, src: &[i16], out: &mut [i16]) {
     let taps = Horizontal::<C>::TAPS;
     // SAFETY (all loads and stores below): the permute and weight registers are 32-sample
-    // arrays; a group starts at a pixel of the row (the table reads only inside it) and its 32
-    // samples end within the padding; the stores of four RGB outputs are masked to their 12
-    // samples, which `o + 4 <= dst_len` keeps inside `out`.
+    // arrays (the weights 64-byte aligned, output `o`'s the `groups[o]` of them); a group
+    // starts at a pixel of the row (the table reads only inside it) and its 32 samples end
+    // within the padding; the stores of four RGB outputs are masked to their 12 samples,
+    // which `o + 4 <= dst_len` keeps inside `out`.
     unsafe {
         let permute = _mm512_loadu_si512(h.permute.as_ptr().cast());
         let round = _mm_set1_epi32(1 << (SHIFT - 1));
         let sum = |o: usize| {
             let first = h.first(o);
             let mut acc = _mm512_setzero_si512();
-            for (g, w) in h.weights[h.offsets[o]..h.offsets[o + 1]].iter().enumerate() {
+            for (g, w) in h.weights[h.groups[o].clone()].iter().enumerate() {
                 let v = _mm512_loadu_si512(src.as_ptr().add((first + g * taps) * C).cast());
                 let v = _mm512_permutexvar_epi16(permute, v);
-                acc = _mm512_dpwssd_epi32(acc, v, _mm512_loadu_si512(w.as_ptr().cast()));
+                acc = _mm512_dpwssd_epi32(acc, v, _mm512_load_si512(w.0.as_ptr().cast()));
             }
             acc
         };
@@ -304,8 +305,32 @@ unsafe fn horizontal_avx512<const C: usize>(h: &Horizontal<C>, src: &[i16], out:
             let round = _mm512_set1_epi32(1 << (SHIFT - 1));
             // (R, G, B, unused) of four pixels → their 12 samples first.
             let rgb = _mm256_setr_epi16(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, 3, 7, 11, 15);
+            let w = h.weights.as_ptr();
             while o + 4 <= dst_len {
-                let [a0, a1, a2, a3] = [sum(o), sum(o + 1), sum(o + 2), sum(o + 3)];
+                // The four outputs' groups interleaved: four independent accumulator chains,
+                // where one output at a time waits on each multiply-add's latency.
+                let outputs = [o, o + 1, o + 2, o + 3];
+                let starts = outputs.map(|o| h.groups[o].start);
+                let counts = outputs.map(|o| h.groups[o].len());
+                let rows = outputs.map(|o| src.as_ptr().add(h.first(o) * C));
+                let shared = counts.into_iter().min().unwrap_or(0);
+                let mut acc = [_mm512_setzero_si512(); 4];
+                let group = |acc: __m512i, k: usize, g: usize| {
+                    let v = _mm512_loadu_si512(rows[k].add(g * taps * C).cast());
+                    let v = _mm512_permutexvar_epi16(permute, v);
+                    _mm512_dpwssd_epi32(acc, v, _mm512_load_si512(w.add(starts[k] + g).cast()))
+                };
+                for g in 0..shared {
+                    for (k, a) in acc.iter_mut().enumerate() {
+                        *a = group(*a, k, g);
+                    }
+                }
+                for (k, a) in acc.iter_mut().enumerate() {
+                    for g in shared..counts[k] {
+                        *a = group(*a, k, g);
+                    }
+                }
+                let [a0, a1, a2, a3] = acc;
                 let pairs = |p: __m512i, q: __m512i| {
                     _mm512_add_epi32(
                         _mm512_shuffle_i64x2::<0x44>(p, q),

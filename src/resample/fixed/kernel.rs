@@ -15,6 +15,7 @@
 //!
 //! Rounding is half up, `(Σ + 2^13) >> 14`, saturated to `i16` (what the vector pack does).
 
+use std::collections::HashMap;
 use std::ops::Range;
 use std::sync::OnceLock;
 
@@ -166,12 +167,19 @@ impl<'r, T: Tap> Vertical<'r, T> {
 #[derive(Debug)]
 pub(crate) struct Horizontal<const C: usize> {
     axis: FixedAxis,
-    /// Output `o`'s weight registers: `weights[offsets[o]..offsets[o + 1]]`.
-    pub(super) offsets: Vec<usize>,
-    pub(super) weights: Vec<[i16; 32]>,
+    /// Output `o`'s weight registers: `weights[groups[o].clone()]`. Outputs with the same
+    /// integer weights share their registers (every interior output of an integer ratio), so
+    /// a 4096 → 1024 row reads 256 bytes of weights instead of 256 KiB.
+    pub(super) groups: Vec<Range<usize>>,
+    pub(super) weights: Vec<Register>,
     /// Which sample (from the group's first pixel) each of the 32 lanes takes.
     pub(super) permute: [i16; 32],
 }
+
+/// One 512-bit register of weights, aligned so that loading it never spans two cache lines.
+#[derive(Debug, Clone, Copy)]
+#[repr(C, align(64))]
+pub(crate) struct Register(pub(super) [i16; 32]);
 
 impl<const C: usize> Horizontal<C> {
     /// Channels sharing a lane quadruple: 4 for RGB (one lane unused), 1 for grey.
@@ -195,26 +203,31 @@ impl<const C: usize> Horizontal<C> {
                 0
             }
         });
-        let mut offsets = vec![0];
+        let mut groups = Vec::with_capacity(axis.dst_len());
         let mut weights = Vec::new();
+        let mut built: HashMap<&[i16], Range<usize>> = HashMap::new();
         for o in 0..axis.dst_len() {
             let (_, w) = axis.taps(o);
-            for group in 0..w.len().div_ceil(Self::TAPS) {
-                weights.push(std::array::from_fn(|j| {
-                    let (tap, channel) = lane(j);
-                    let k = group * Self::TAPS + tap;
-                    if channel < C {
-                        w.get(k).copied().unwrap_or(0)
-                    } else {
-                        0
-                    }
-                }));
-            }
-            offsets.push(weights.len());
+            let range = built.entry(w).or_insert_with(|| {
+                let from = weights.len();
+                for group in 0..w.len().div_ceil(Self::TAPS) {
+                    weights.push(Register(std::array::from_fn(|j| {
+                        let (tap, channel) = lane(j);
+                        let k = group * Self::TAPS + tap;
+                        if channel < C {
+                            w.get(k).copied().unwrap_or(0)
+                        } else {
+                            0
+                        }
+                    })));
+                }
+                from..weights.len()
+            });
+            groups.push(range.clone());
         }
         Horizontal {
             axis,
-            offsets,
+            groups,
             weights,
             permute,
         }

@@ -89,7 +89,7 @@ pub(crate) fn run<const C: usize>(
 fn vertical_first<const C: usize>(h: &Horizontal<C>, y: &FixedAxis, src_w: usize) -> bool {
     let x = h.axis();
     let per_row = (0..x.dst_len())
-        .map(|o| 3.0 * (h.offsets[o + 1] - h.offsets[o]) as f64 + 8.0)
+        .map(|o| 3.0 * h.groups[o].len() as f64 + 8.0)
         .sum::<f64>();
     let pairs = (0..y.dst_len())
         .map(|o| y.taps(o).1.iter().filter(|&&w| w != 0).count().div_ceil(2) as f64)
