@@ -87,13 +87,20 @@ fn check_vertical<T>(pairs: &[(i32, &[T], &[T])], out: &[i16], cols: &Range<usiz
     );
 }
 
-/// [`Horizontal::filter`]; only called when [`available`].
-pub(super) fn horizontal<const C: usize>(h: &Horizontal<C>, src: &[i16], out: &mut [i16]) {
+/// [`Horizontal::filter_rows`]; only called when [`available`].
+pub(super) fn horizontal<const C: usize, const R: usize>(
+    h: &Horizontal<C>,
+    src: [&[i16]; R],
+    out: [&mut [i16]; R],
+) {
     assert!(available());
-    assert!(src.len() >= h.axis().src_len() * C + PAD);
-    assert_eq!(out.len(), h.axis().dst_len() * C);
+    assert!(
+        src.iter()
+            .all(|row| row.len() >= h.axis().src_len() * C + PAD)
+    );
+    assert!(out.iter().all(|row| row.len() == h.axis().dst_len() * C));
     #[cfg(target_arch = "x86_64")]
-    // SAFETY: the features were checked; a group's load starts at a pixel inside the row and
+    // SAFETY: the features were checked; a group's load starts at a pixel inside a row and
     // reads 32 samples, which the padding covers (asserted).
     unsafe {
         horizontal_avx512(h, src, out)
@@ -276,17 +283,21 @@ unsafe fn vertical_levels_avx512(pairs: &[(i32, &[u8], &[u8])], out: &mut [i16],
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx512bw,avx512vl,avx512vnni")]
-unsafe fn horizontal_avx512<const C: usize>(h: &Horizontal<C>, src: &[i16], out: &mut [i16]) {
+unsafe fn horizontal_avx512<const C: usize, const R: usize>(
+    h: &Horizontal<C>,
+    src: [&[i16]; R],
+    mut out: [&mut [i16]; R],
+) {
     let taps = Horizontal::<C>::TAPS;
     // SAFETY (all loads and stores below): the permute and weight registers are 32-sample
     // arrays (the weights 64-byte aligned, output `o`'s the `groups[o]` of them); a group
-    // starts at a pixel of the row (the table reads only inside it) and its 32 samples end
+    // starts at a pixel of a row (the table reads only inside it) and its 32 samples end
     // within the padding; the stores of four RGB outputs are masked to their 12 samples,
-    // which `o + 4 <= dst_len` keeps inside `out`.
+    // which `o + 4 <= dst_len` keeps inside each row of `out`.
     unsafe {
         let permute = _mm512_loadu_si512(h.permute.as_ptr().cast());
         let round = _mm_set1_epi32(1 << (SHIFT - 1));
-        let sum = |o: usize| {
+        let sum = |src: &[i16], o: usize| {
             let first = h.first(o);
             let mut acc = _mm512_setzero_si512();
             for (g, w) in h.weights[h.groups[o].clone()].iter().enumerate() {
@@ -299,74 +310,81 @@ unsafe fn horizontal_avx512<const C: usize>(h: &Horizontal<C>, src: &[i16], out:
         let dst_len = h.axis().dst_len();
         let mut o = 0;
         if C == 3 {
-            // Four outputs at a time: their lane quadruples reduced together (six 128-bit lane
-            // shuffles and three adds for four outputs, where one alone takes two and two),
-            // and stored as one masked store of 12 samples.
+            // Four outputs of every row at a time: 4·R independent accumulator chains (one
+            // output alone waits on each multiply-add's latency), each weight register loaded
+            // once for the R rows, and each row's four lane quadruples reduced together (six
+            // 128-bit lane shuffles and three adds for four outputs, where one alone takes two
+            // and two), stored as one masked store of 12 samples.
             let round = _mm512_set1_epi32(1 << (SHIFT - 1));
             // (R, G, B, unused) of four pixels → their 12 samples first.
             let rgb = _mm256_setr_epi16(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, 3, 7, 11, 15);
             let w = h.weights.as_ptr();
+            let rows = src.map(|row| row.as_ptr());
             while o + 4 <= dst_len {
-                // The four outputs' groups interleaved: four independent accumulator chains,
-                // where one output at a time waits on each multiply-add's latency.
                 let outputs = [o, o + 1, o + 2, o + 3];
                 let starts = outputs.map(|o| h.groups[o].start);
                 let counts = outputs.map(|o| h.groups[o].len());
-                let rows = outputs.map(|o| src.as_ptr().add(h.first(o) * C));
+                let firsts = outputs.map(|o| h.first(o) * C);
                 let shared = counts.into_iter().min().unwrap_or(0);
-                let mut acc = [_mm512_setzero_si512(); 4];
-                let group = |acc: __m512i, k: usize, g: usize| {
-                    let v = _mm512_loadu_si512(rows[k].add(g * taps * C).cast());
-                    let v = _mm512_permutexvar_epi16(permute, v);
-                    _mm512_dpwssd_epi32(acc, v, _mm512_load_si512(w.add(starts[k] + g).cast()))
+                let mut acc = [[_mm512_setzero_si512(); 4]; R];
+                let group = |acc: &mut [[__m512i; 4]; R], k: usize, g: usize| {
+                    let weights = _mm512_load_si512(w.add(starts[k] + g).cast());
+                    for (a, row) in acc.iter_mut().zip(rows) {
+                        let v = _mm512_loadu_si512(row.add(firsts[k] + g * taps * C).cast());
+                        let v = _mm512_permutexvar_epi16(permute, v);
+                        a[k] = _mm512_dpwssd_epi32(a[k], v, weights);
+                    }
                 };
                 for g in 0..shared {
-                    for (k, a) in acc.iter_mut().enumerate() {
-                        *a = group(*a, k, g);
+                    for k in 0..4 {
+                        group(&mut acc, k, g);
                     }
                 }
-                for (k, a) in acc.iter_mut().enumerate() {
-                    for g in shared..counts[k] {
-                        *a = group(*a, k, g);
+                for (k, &count) in counts.iter().enumerate() {
+                    for g in shared..count {
+                        group(&mut acc, k, g);
                     }
                 }
-                let [a0, a1, a2, a3] = acc;
-                let pairs = |p: __m512i, q: __m512i| {
-                    _mm512_add_epi32(
-                        _mm512_shuffle_i64x2::<0x44>(p, q),
-                        _mm512_shuffle_i64x2::<0xEE>(p, q),
-                    )
-                };
-                let (s01, s23) = (pairs(a0, a1), pairs(a2, a3));
-                let total = _mm512_add_epi32(
-                    _mm512_shuffle_i64x2::<0x88>(s01, s23),
-                    _mm512_shuffle_i64x2::<0xDD>(s01, s23),
-                );
-                let r = _mm512_srai_epi32::<{ SHIFT }>(_mm512_add_epi32(total, round));
-                let v = _mm256_permutexvar_epi16(rgb, _mm512_cvtsepi32_epi16(r));
-                _mm256_mask_storeu_epi16(out.as_mut_ptr().add(o * C), 0x0fff, v);
+                for ([a0, a1, a2, a3], row) in acc.into_iter().zip(out.iter_mut()) {
+                    let pairs = |p: __m512i, q: __m512i| {
+                        _mm512_add_epi32(
+                            _mm512_shuffle_i64x2::<0x44>(p, q),
+                            _mm512_shuffle_i64x2::<0xEE>(p, q),
+                        )
+                    };
+                    let (s01, s23) = (pairs(a0, a1), pairs(a2, a3));
+                    let total = _mm512_add_epi32(
+                        _mm512_shuffle_i64x2::<0x88>(s01, s23),
+                        _mm512_shuffle_i64x2::<0xDD>(s01, s23),
+                    );
+                    let r = _mm512_srai_epi32::<{ SHIFT }>(_mm512_add_epi32(total, round));
+                    let v = _mm256_permutexvar_epi16(rgb, _mm512_cvtsepi32_epi16(r));
+                    _mm256_mask_storeu_epi16(row.as_mut_ptr().add(o * C), 0x0fff, v);
+                }
                 o += 4;
             }
         }
-        for (o, px) in out.chunks_exact_mut(C).enumerate().skip(o) {
-            let acc = sum(o);
-            if C == 1 {
-                let sum = _mm512_reduce_add_epi32(acc);
-                let v = _mm_cvtsi128_si32(_mm_packs_epi32(
-                    _mm_srai_epi32::<{ SHIFT as i32 }>(_mm_add_epi32(
-                        _mm_cvtsi32_si128(sum),
+        for (src, out) in src.into_iter().zip(out.iter_mut()) {
+            for (o, px) in out.chunks_exact_mut(C).enumerate().skip(o) {
+                let acc = sum(src, o);
+                if C == 1 {
+                    let sum = _mm512_reduce_add_epi32(acc);
+                    let v = _mm_cvtsi128_si32(_mm_packs_epi32(
+                        _mm_srai_epi32::<{ SHIFT as i32 }>(_mm_add_epi32(
+                            _mm_cvtsi32_si128(sum),
+                            round,
+                        )),
                         round,
-                    )),
-                    round,
-                ));
-                px[0] = v as i16;
-            } else {
-                // Lane quadruples (R, G, B, unused) of the four pairs, summed.
-                let quarter = sum_quarters(acc);
-                let r = _mm_srai_epi32::<{ SHIFT as i32 }>(_mm_add_epi32(quarter, round));
-                let bits = _mm_cvtsi128_si64(_mm_packs_epi32(r, r)) as u64;
-                for (c, v) in px.iter_mut().enumerate() {
-                    *v = (bits >> (16 * c)) as i16;
+                    ));
+                    px[0] = v as i16;
+                } else {
+                    // Lane quadruples (R, G, B, unused) of the four pairs, summed.
+                    let quarter = sum_quarters(acc);
+                    let r = _mm_srai_epi32::<{ SHIFT as i32 }>(_mm_add_epi32(quarter, round));
+                    let bits = _mm_cvtsi128_si64(_mm_packs_epi32(r, r)) as u64;
+                    for (c, v) in px.iter_mut().enumerate() {
+                        *v = (bits >> (16 * c)) as i16;
+                    }
                 }
             }
         }

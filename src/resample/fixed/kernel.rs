@@ -241,21 +241,32 @@ impl<const C: usize> Horizontal<C> {
     /// Filters `src` (`src_len · C` samples followed by at least [`PAD`] readable ones) into
     /// `out` (`dst_len · C` samples).
     pub(crate) fn filter(&self, src: &[i16], out: &mut [i16]) {
-        assert!(
-            src.len() >= self.axis.src_len() * C + PAD,
-            "a padded source row"
-        );
-        assert_eq!(out.len(), self.axis.dst_len() * C, "one output row");
+        self.filter_rows([src], [out]);
+    }
+
+    /// [`Horizontal::filter`] on `R` rows at once: the vector form shares each output's
+    /// weights and bookkeeping between them.
+    pub(crate) fn filter_rows<const R: usize>(&self, src: [&[i16]; R], out: [&mut [i16]; R]) {
+        for (src, out) in src.iter().zip(&out) {
+            assert!(
+                src.len() >= self.axis.src_len() * C + PAD,
+                "a padded source row"
+            );
+            assert_eq!(out.len(), self.axis.dst_len() * C, "one output row");
+        }
         if vectorised() {
             avx512::horizontal(self, src, out);
         } else {
-            self.filter_reference(src, out);
+            for (src, out) in src.into_iter().zip(out) {
+                self.filter_reference(src, out);
+            }
         }
     }
 
     /// The first source pixel of output `o`.
+    #[inline]
     pub(super) fn first(&self, o: usize) -> usize {
-        self.axis.taps(o).0
+        self.axis.first(o)
     }
 
     fn filter_reference(&self, src: &[i16], out: &mut [i16]) {
@@ -371,13 +382,27 @@ mod tests {
             for (src, dst) in SHAPES {
                 let axis = FixedAxis::new(&AxisWeights::new(filter, Edge::Clamp, src, dst));
                 let h = Horizontal::<C>::new(axis);
-                let mut row = samples(src * C, src as u64);
-                row.extend([i16::MAX; PAD]);
+                let rows: [Vec<i16>; 4] = std::array::from_fn(|r| {
+                    let mut row = samples(src * C, (src + 1000 * r) as u64);
+                    row.extend([i16::MAX; PAD]);
+                    row
+                });
+                let mut reference = vec![vec![0; dst * C]; 4];
+                for (row, out) in rows.iter().zip(&mut reference) {
+                    h.filter_reference(row, out);
+                }
                 let mut fast = vec![0; dst * C];
-                let mut reference = vec![0; dst * C];
-                h.filter(&row, &mut fast);
-                h.filter_reference(&row, &mut reference);
-                assert_eq!(fast, reference, "{filter:?} {src}->{dst}, {C} channels");
+                h.filter(&rows[0], &mut fast);
+                assert_eq!(fast, reference[0], "{filter:?} {src}->{dst}, {C} channels");
+                let mut four = vec![vec![0; dst * C]; 4];
+                let [a, b, c, d] = &mut four[..] else {
+                    unreachable!("four rows")
+                };
+                h.filter_rows([&rows[0][..], &rows[1], &rows[2], &rows[3]], [a, b, c, d]);
+                assert_eq!(
+                    four, reference,
+                    "{filter:?} {src}->{dst}, {C} channels, 4 rows"
+                );
             }
         }
     }

@@ -184,8 +184,8 @@ impl<const C: usize> Job<'_, C> {
                 let outputs = t * task..t * task + chunk.len() / stride;
                 let mut ring = (!self.codec.levels)
                     .then(|| Ring::new(y, outputs.clone(), staggered(width), GROUP, BAND, 0i16));
-                let mut columns: Vec<Vec<i16>> = (0..GROUP).map(|_| self.padded()).collect();
-                let mut filtered = vec![0; stride];
+                let mut columns: [Vec<i16>; GROUP] = std::array::from_fn(|_| self.padded());
+                let mut filtered: [Vec<i16>; GROUP] = std::array::from_fn(|_| vec![0; stride]);
                 for (g, rows) in chunk.chunks_mut(GROUP * stride).enumerate() {
                     let o0 = outputs.start + g * GROUP;
                     let group = o0..o0 + rows.len() / stride;
@@ -206,9 +206,19 @@ impl<const C: usize> Job<'_, C> {
                             by_blocks(&sums, &mut columns, width);
                         }
                     }
-                    for (column, out_row) in columns.iter().zip(rows.chunks_exact_mut(stride)) {
-                        h.filter(column, &mut filtered);
-                        self.codec.encode_row(&filtered, out_row);
+                    let n = rows.len() / stride;
+                    if n == GROUP {
+                        h.filter_rows(
+                            columns.each_ref().map(|c| &c[..]),
+                            filtered.each_mut().map(|f| &mut f[..]),
+                        );
+                    } else {
+                        for (column, out) in columns.iter().zip(&mut filtered).take(n) {
+                            h.filter(column, out);
+                        }
+                    }
+                    for (out, out_row) in filtered.iter().zip(rows.chunks_exact_mut(stride)) {
+                        self.codec.encode_row(out, out_row);
                     }
                 }
             });

@@ -78,6 +78,12 @@ impl FixedAxis {
         self.firsts.len()
     }
 
+    /// The first source index of output `o`.
+    #[inline]
+    pub(crate) fn first(&self, o: usize) -> usize {
+        self.firsts[o]
+    }
+
     /// The first source index and the weights of output `o`.
     pub(crate) fn taps(&self, o: usize) -> (usize, &[i16]) {
         (
