@@ -136,6 +136,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             sampling,
             region: part.as_ref().map(|p| p.0),
             precision: args.precision.into(),
+            ..RenderOptions::default()
         },
     )?;
     if let Some(bar) = bar {

@@ -18,11 +18,13 @@
 //! shading arithmetic (lights, Snell, Phong) is in `f64` on the converted normals and
 //! directions, so the two precisions differ only where rounding decides what is hit.
 
+use arrayvec::ArrayVec;
 use glam::DVec3;
 
-use super::bvh::Bvh;
+use super::bvh::{Bvh, PACKET};
 use super::geom::SurfaceHit;
 use super::geom::ray::TraceRay;
+use super::light::Incidence;
 use super::plan::{MaterialPlan, Plan};
 use super::real::{Real, Vector};
 use super::scene::Rgb;
@@ -44,6 +46,60 @@ impl<R: Real> Integrator<'_, R> {
         self.radiance(dir, R::V::from_dvec3(origin), 0, counts)
     }
 
+    /// [`Integrator::primary`] for up to [`PACKET`] coherent camera rays `(origin, unit dir)`
+    /// at once, colour `l` into `out[l]`: the same colours and ray counts. The camera rays are
+    /// traced as one packet, and the shadow rays of their hits toward each light as one packet
+    /// per light (rays to one light start close together and converge or run parallel);
+    /// mirror and refracted rays, which diverge, are traced one by one as in `primary`.
+    pub fn primary_packet(&self, rays: &[(DVec3, DVec3)], out: &mut [Rgb], counts: &mut RayCounts) {
+        counts.primary += rays.len() as u64;
+        let trace: ArrayVec<TraceRay<R>, PACKET> = rays
+            .iter()
+            .map(|&(o, d)| TraceRay::new(R::V::from_dvec3(o), R::V::from_dvec3(d)))
+            .collect();
+        let hits = self
+            .bvh
+            .closest_hit_packet(&trace, R::INFINITY, &mut counts.traversal);
+        // Pass 1: the shadow rays `direct` would cast, gathered per light (`direct` run with a
+        // recorder in place of the test, its counts and colour discarded).
+        let lights = self.plan.lights.len();
+        let mut shadow: Vec<ArrayVec<(usize, TraceRay<R>, R), PACKET>> =
+            (0..lights).map(|_| ArrayVec::new()).collect();
+        for (l, (hit, &(_, d))) in hits.iter().zip(rays).enumerate() {
+            let Some(hit) = hit else { continue };
+            let (m, n) = self.facing(hit, d);
+            if m.lit {
+                let mut ignored = RayCounts::default();
+                self.direct(hit, m, n, -d, &mut ignored, |j, inc, _| {
+                    let (ray, t_max) = self.shadow_ray(hit, inc);
+                    shadow[j].push((l, ray, t_max));
+                    true
+                });
+            }
+        }
+        let mut blocked = vec![[false; PACKET]; lights];
+        for (j, rays) in shadow.iter().enumerate() {
+            if rays.is_empty() {
+                continue;
+            }
+            let (trace, t_max): (ArrayVec<TraceRay<R>, PACKET>, ArrayVec<R, PACKET>) =
+                rays.iter().map(|&(_, ray, t)| (ray, t)).unzip();
+            let found = self
+                .bvh
+                .any_hit_packet(&trace, &t_max, &mut counts.traversal);
+            for (k, &(l, _, _)) in rays.iter().enumerate() {
+                blocked[j][l] = found[k];
+            }
+        }
+        // Pass 2: shade each hit with the packet's shadow answers.
+        for (l, (hit, &(_, d))) in hits.iter().zip(rays).enumerate() {
+            out[l] = match hit {
+                None => self.plan.background,
+                Some(hit) => self.shade(hit, d, 0, counts, |j, _, _| blocked[j][l]),
+            };
+        }
+    }
+
     /// The colour along the ray from `origin` (already in `R`: a spawned origin is exact there)
     /// in unit direction `dir_f64`.
     fn radiance(&self, dir_f64: DVec3, origin: R::V, depth: u32, counts: &mut RayCounts) -> Rgb {
@@ -54,18 +110,38 @@ impl<R: Real> Integrator<'_, R> {
         else {
             return self.plan.background;
         };
+        self.shade(&hit, dir_f64, depth, counts, |_, inc, c| {
+            let (ray, t_max) = self.shadow_ray(&hit, inc);
+            self.bvh.any_hit(&ray, t_max, &mut c.traversal)
+        })
+    }
+
+    /// The hit's material and its shading normal turned to face the incoming unit `d`.
+    fn facing(&self, hit: &SurfaceHit<R>, d: DVec3) -> (&MaterialPlan, DVec3) {
         let m = &self.plan.materials[hit.material as usize];
-        let d = dir_f64;
         let shading = hit.shading_normal.to_dvec3();
-        // N faces the incoming ray.
         let n = if shading.dot(d) > 0.0 {
             -shading
         } else {
             shading
         };
+        (m, n)
+    }
+
+    /// The colour leaving `hit` toward the ray that arrived in unit direction `d` at `depth`;
+    /// `blocked(light index, incidence, counts)` answers the shadow rays.
+    fn shade(
+        &self,
+        hit: &SurfaceHit<R>,
+        d: DVec3,
+        depth: u32,
+        counts: &mut RayCounts,
+        blocked: impl FnMut(usize, &Incidence, &mut RayCounts) -> bool,
+    ) -> Rgb {
+        let (m, n) = self.facing(hit, d);
         let mut color = m.ambient.unwrap_or(Rgb::ZERO);
         if m.lit {
-            color += self.direct(&hit, m, n, -d, counts);
+            color += self.direct(hit, m, n, -d, counts, blocked);
         }
         if depth < self.plan.max_depth {
             if let Some(ks) = m.reflect {
@@ -87,8 +163,23 @@ impl<R: Real> Integrator<'_, R> {
         color
     }
 
-    /// Σ over lights of visible · I · (Kd·N·L + Ks·(R·V)^ns), casting a shadow ray only toward
-    /// lights that deliver something and face the surface.
+    /// The shadow ray from `hit` toward a light seen with `inc`, and its length limit.
+    fn shadow_ray(&self, hit: &SurfaceHit<R>, inc: &Incidence) -> (TraceRay<R>, R) {
+        match inc.position {
+            Some(pos) => {
+                let (o, d, t_max) = hit.surface.ray_to(R::V::from_dvec3(pos));
+                (TraceRay::new(o, d), t_max)
+            }
+            None => {
+                let l = R::V::from_dvec3(inc.toward);
+                let o = hit.surface.offset_origin(l);
+                (TraceRay::new(o, l), R::INFINITY)
+            }
+        }
+    }
+
+    /// Σ over lights of visible · I · (Kd·N·L + Ks·(R·V)^ns), casting a shadow ray (asking
+    /// `blocked`) only toward lights that deliver something and face the surface.
     fn direct(
         &self,
         hit: &SurfaceHit<R>,
@@ -96,10 +187,11 @@ impl<R: Real> Integrator<'_, R> {
         n: DVec3,
         v: DVec3,
         counts: &mut RayCounts,
+        mut blocked: impl FnMut(usize, &Incidence, &mut RayCounts) -> bool,
     ) -> Rgb {
         let mut sum = Rgb::ZERO;
         let p = hit.surface.p.to_dvec3();
-        for light in &self.plan.lights {
+        for (j, light) in self.plan.lights.iter().enumerate() {
             let Some(inc) = light.incidence(p) else {
                 continue;
             };
@@ -109,20 +201,7 @@ impl<R: Real> Integrator<'_, R> {
                 continue;
             }
             counts.shadow += 1;
-            let blocked = match inc.position {
-                Some(pos) => {
-                    let (o, d, t_max) = hit.surface.ray_to(R::V::from_dvec3(pos));
-                    self.bvh
-                        .any_hit(&TraceRay::new(o, d), t_max, &mut counts.traversal)
-                }
-                None => {
-                    let l = R::V::from_dvec3(l);
-                    let o = hit.surface.offset_origin(l);
-                    self.bvh
-                        .any_hit(&TraceRay::new(o, l), R::INFINITY, &mut counts.traversal)
-                }
-            };
-            if blocked {
+            if blocked(j, &inc, counts) {
                 continue;
             }
             let mut term = m.diffuse.map_or(Rgb::ZERO, |kd| kd * n_dot_l);

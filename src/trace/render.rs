@@ -10,9 +10,11 @@
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
+use arrayvec::ArrayVec;
+use glam::DVec3;
 use rayon::prelude::*;
 
-use super::bvh::Bvh;
+use super::bvh::{Bvh, PACKET};
 use super::film::Film;
 use super::integrator::Integrator;
 use super::plan::Plan;
@@ -68,6 +70,9 @@ pub struct RenderOptions<'a> {
     pub region: Option<Region>,
     /// The floating-point type of the geometry (BVH, intersections, spawned rays).
     pub precision: Precision,
+    /// Trace every ray alone instead of camera rays (and their shadow rays) in 4×4-pixel
+    /// packets: the same image and ray counts, for comparing the two.
+    pub single_rays: bool,
 }
 
 impl std::fmt::Debug for RenderOptions<'_> {
@@ -78,6 +83,7 @@ impl std::fmt::Debug for RenderOptions<'_> {
             .field("sampling", &self.sampling)
             .field("region", &self.region)
             .field("precision", &self.precision)
+            .field("single_rays", &self.single_rays)
             .finish()
     }
 }
@@ -147,7 +153,16 @@ fn render_in<R: Real>(scene: &Scene, opts: &RenderOptions<'_>) -> Result<Rendere
         plan: &plan,
         bvh: &bvh,
     };
-    let trace = || trace_tiles(&integrator, &camera, region, opts.sampling, opts.progress);
+    let trace = || {
+        trace_tiles(
+            &integrator,
+            &camera,
+            region,
+            opts.sampling,
+            opts.progress,
+            opts.single_rays,
+        )
+    };
     let (pixels, counts) = match opts.threads {
         None => trace(),
         Some(threads) => rayon::ThreadPoolBuilder::new()
@@ -186,6 +201,7 @@ fn trace_tiles<R: Real>(
     region: Region,
     sampling: Sampling,
     progress: Option<&(dyn Fn(u64, u64) + Sync)>,
+    single_rays: bool,
 ) -> (Vec<[f32; 3]>, RayCounts) {
     let (w, h) = (region.width(), region.height());
     let tiles_x = w.div_ceil(TILE);
@@ -197,23 +213,29 @@ fn trace_tiles<R: Real>(
         .map(|k| {
             let (tx, ty) = (k % tiles_x * TILE, k / tiles_x * TILE);
             let (tw, th) = (TILE.min(w - tx), TILE.min(h - ty));
+            let (x0, y0) = (region.x0() + tx, region.y0() + ty);
             let mut counts = RayCounts::default();
-            let mut out = Vec::with_capacity((tw * th) as usize);
-            let mut offsets = Vec::with_capacity(sampling.samples() as usize);
-            for y in region.y0() + ty..region.y0() + ty + th {
-                for x in region.x0() + tx..region.x0() + tx + tw {
-                    let c = pixel(
-                        integrator,
-                        camera,
-                        sampling,
-                        x,
-                        y,
-                        &mut offsets,
-                        &mut counts,
-                    );
-                    out.push([c.x as f32, c.y as f32, c.z as f32]);
+            let out = if single_rays {
+                let mut out = Vec::with_capacity((tw * th) as usize);
+                let mut offsets = Vec::with_capacity(sampling.samples() as usize);
+                for y in y0..y0 + th {
+                    for x in x0..x0 + tw {
+                        let c = pixel(
+                            integrator,
+                            camera,
+                            sampling,
+                            x,
+                            y,
+                            &mut offsets,
+                            &mut counts,
+                        );
+                        out.push(rgb32(c));
+                    }
                 }
-            }
+                out
+            } else {
+                tile_in_packets(integrator, camera, sampling, (x0, y0, tw, th), &mut counts)
+            };
             if let Some(report) = progress {
                 let now = done.fetch_add((tw * th) as u64, Ordering::Relaxed) + (tw * th) as u64;
                 report(now, total);
@@ -232,6 +254,59 @@ fn trace_tiles<R: Real>(
         }
     }
     (pixels, counts)
+}
+
+fn rgb32(c: Rgb) -> [f32; 3] {
+    [c.x as f32, c.y as f32, c.z as f32]
+}
+
+/// The pixels of the tile at full-image `(x0, y0)` of `tw`×`th` pixels, row-major, traced in
+/// 4×4 blocks: sample `s` of a block's pixels is one packet. Each pixel's samples are summed in
+/// sample order as [`pixel`] sums them, so the colours are its bits.
+fn tile_in_packets<R: Real>(
+    integrator: &Integrator<'_, R>,
+    camera: &Camera,
+    sampling: Sampling,
+    (x0, y0, tw, th): (u32, u32, u32, u32),
+    counts: &mut RayCounts,
+) -> Vec<[f32; 3]> {
+    const SIDE: u32 = 4;
+    let n = sampling.samples() as usize;
+    let mut out = vec![[0.0f32; 3]; (tw * th) as usize];
+    // Per pixel of a block: its position in `out`, its coordinates and its sample offsets.
+    let mut block: ArrayVec<(usize, u32, u32), PACKET> = ArrayVec::new();
+    let mut offsets: Vec<Vec<[f64; 2]>> = (0..PACKET).map(|_| Vec::with_capacity(n)).collect();
+    let mut rays: ArrayVec<(DVec3, DVec3), PACKET> = ArrayVec::new();
+    let mut colors = [Rgb::ZERO; PACKET];
+    for by in (0..th).step_by(SIDE as usize) {
+        for bx in (0..tw).step_by(SIDE as usize) {
+            block.clear();
+            for y in by..(by + SIDE).min(th) {
+                for x in bx..(bx + SIDE).min(tw) {
+                    let (px, py) = (x0 + x, y0 + y);
+                    sampling.offsets(px, py, &mut offsets[block.len()]);
+                    block.push(((y * tw + x) as usize, px, py));
+                }
+            }
+            let mut sums = [Rgb::ZERO; PACKET];
+            for s in 0..n {
+                rays.clear();
+                for (pixel_offsets, &(_, x, y)) in offsets.iter().zip(&block) {
+                    let [dx, dy] = pixel_offsets[s];
+                    let ray = camera.ray(f64::from(x) + dx, f64::from(y) + dy);
+                    rays.push((ray.origin, ray.dir));
+                }
+                integrator.primary_packet(&rays, &mut colors, counts);
+                for (sum, &c) in sums.iter_mut().zip(&colors[..block.len()]) {
+                    *sum += c;
+                }
+            }
+            for (p, &(i, _, _)) in block.iter().enumerate() {
+                out[i] = rgb32(sums[p] / n as f64);
+            }
+        }
+    }
+    out
 }
 
 /// The colour of full-image pixel (x, y): the mean of its samples, summed in sample order (a box

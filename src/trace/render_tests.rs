@@ -408,3 +408,100 @@ fn any_split_and_thread_count_reassembles_the_whole_render_exactly() {
         assert_eq!(primary, whole.counts.primary);
     }
 }
+
+/// Packets (camera rays in 4×4 blocks, their shadow rays per light) against one ray at a time:
+/// the same pixels bit for bit and the same rays of every kind, with a point and a directional
+/// light, mirror and glass, a triangle floor, several samples per pixel,
+/// a region whose blocks are not aligned with the image's, and both precisions.
+#[test]
+fn packets_render_what_single_rays_render() {
+    let mut s = scene();
+    s.film = FilmSize {
+        width: 45,
+        height: 31,
+    };
+    let glass = s.add_material(Material {
+        diffuse: Rgb::splat(0.2),
+        specular: Rgb::splat(0.4),
+        phong_exponent: 12.0,
+        transmissive: Rgb::splat(0.5),
+        ior: 1.5,
+        ..Material::default()
+    });
+    let matte = s.add_material(Material {
+        ambient: Rgb::splat(0.1),
+        diffuse: Rgb::new(0.7, 0.5, 0.3),
+        ..Material::default()
+    });
+    s.spheres.push(Sphere {
+        center: DVec3::new(-0.6, 0.1, 5.0),
+        radius: 0.9,
+        material: glass,
+    });
+    s.spheres.push(Sphere {
+        center: DVec3::new(1.0, -0.2, 6.0),
+        radius: 0.8,
+        material: matte,
+    });
+    for v in [
+        (-5.0, -1.0, 1.0),
+        (5.0, -1.0, 1.0),
+        (5.0, -1.0, 12.0),
+        (-5.0, -1.0, 12.0),
+    ] {
+        s.vertices.push(DVec3::from(v));
+    }
+    for t in [[0, 1, 2], [0, 2, 3]] {
+        s.triangles.push(crate::trace::scene::Triangle {
+            vertices: t,
+            normals: None,
+            material: matte,
+        });
+    }
+    s.lights.push(Light::Point {
+        color: Rgb::splat(15.0),
+        position: DVec3::new(2.0, 4.0, 1.0),
+    });
+    s.lights.push(Light::Directional {
+        color: Rgb::splat(0.6),
+        direction: DVec3::new(-1.0, -1.0, 0.5),
+    });
+    s.max_depth = 3;
+    let kinds = |r: &Rendered| {
+        let c = r.counts;
+        (c.primary, c.shadow, c.reflection, c.refraction)
+    };
+    for precision in [Precision::F32, Precision::F64] {
+        for (samples, region) in [
+            (1, None),
+            (4, None),
+            (1, Some(Region::new(3, 5, 42, 30, 45, 31).unwrap())),
+        ] {
+            let opts = |single_rays| RenderOptions {
+                precision,
+                sampling: Sampling::new(samples, 3).unwrap(),
+                region,
+                single_rays,
+                ..RenderOptions::default()
+            };
+            let (p, one) = (
+                render(&s, &opts(false)).unwrap(),
+                render(&s, &opts(true)).unwrap(),
+            );
+            let bits = |r: &Rendered| {
+                let f = &r.film;
+                (0..f.height())
+                    .flat_map(|y| (0..f.width()).map(move |x| f.pixel(x, y).map(f32::to_bits)))
+                    .collect::<Vec<_>>()
+            };
+            assert_eq!(bits(&p), bits(&one), "{precision:?} {samples} {region:?}");
+            assert_eq!(kinds(&p), kinds(&one));
+            let (primary, shadow, reflection, refraction) = kinds(&p);
+            let k = kinds(&p);
+            assert!(
+                primary > 900 && shadow > 500 && reflection > 50 && refraction > 50,
+                "{k:?}"
+            );
+        }
+    }
+}

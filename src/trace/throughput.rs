@@ -5,10 +5,11 @@
 //! The rays are the scene camera's coherent primary rays through the pixel centres, rounded to
 //! f32 (what Embree takes); we cast the same f32 values, converted exactly to the BVH's type.
 
+use arrayvec::ArrayVec;
 use glam::DVec3;
 use rayon::prelude::*;
 
-use super::bvh::{Bvh, TraversalCounts};
+use super::bvh::{Bvh, PACKET, TraversalCounts};
 use super::generate::Mesh;
 use super::geom::ray::TraceRay;
 use super::real::{Real, Vector};
@@ -18,9 +19,9 @@ use crate::project::{Camera, CameraError};
 /// One ray: origin x, y, z then unit direction x, y, z.
 pub type RayF32 = [f32; 6];
 
-/// Rays handed to one rayon task: large enough to amortise scheduling, small enough to balance
-/// two threads over a frame whose hits cluster in the middle.
-const CHUNK: usize = 4096;
+/// Side of the square pixel tile cast as one packet ([`PACKET`] = 4 × 4 rays).
+const SIDE: usize = 4;
+const _: () = assert!(SIDE * SIDE == PACKET);
 
 /// The primary ray through the centre of every pixel of `scene`'s film, row by row from the top.
 pub fn primary_rays(scene: &Scene) -> Result<Vec<RayF32>, CameraError> {
@@ -49,21 +50,64 @@ pub struct CastSummary {
     pub counts: TraversalCounts,
 }
 
-/// Closest hit of every ray in `rays` against `bvh`, on the current rayon pool.
-pub fn cast<R: Real>(bvh: &Bvh<R>, rays: &[RayF32]) -> CastSummary {
-    rays.par_chunks(CHUNK)
-        .map(|chunk| {
+/// How a batch is cast.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Casting {
+    /// One ray at a time ([`Bvh::closest`]).
+    Single,
+    /// 4×4 pixel tiles of the row-major batch as packets ([`Bvh::closest_packet`]), which find
+    /// the same hits.
+    Packets,
+}
+
+/// Closest hit of every ray in `rays` (row-major, `width` rays a row, as [`primary_rays`]
+/// makes them) against `bvh`, on the current rayon pool.
+pub fn cast<R: Real>(bvh: &Bvh<R>, rays: &[RayF32], width: usize, casting: Casting) -> CastSummary {
+    let ray = |r: &RayF32| {
+        let v = |a: f32, b: f32, c: f32| {
+            R::V::from_dvec3(DVec3::new(f64::from(a), f64::from(b), f64::from(c)))
+        };
+        TraceRay::new(v(r[0], r[1], r[2]), v(r[3], r[4], r[5]))
+    };
+    let width = width.max(1);
+    // One row of tiles per rayon task: a 1920-wide frame's 7680 rays amortise the scheduling
+    // and still balance two threads over a frame whose hits cluster in the middle.
+    rays.par_chunks(width * SIDE)
+        .map(|band| {
             let mut s = CastSummary::default();
-            for r in chunk {
-                let v = |a: f32, b: f32, c: f32| {
-                    R::V::from_dvec3(DVec3::new(f64::from(a), f64::from(b), f64::from(c)))
-                };
-                let ray = TraceRay::new(v(r[0], r[1], r[2]), v(r[3], r[4], r[5]));
-                if let Some((_, hit)) = bvh.closest(&ray, R::INFINITY, &mut s.counts) {
+            let mut add = |hit: Option<R>| {
+                if let Some(t) = hit {
                     s.hits += 1;
-                    s.t_sum += hit.t.to_f64();
+                    s.t_sum += t.to_f64();
+                }
+            };
+            let mut counts = TraversalCounts::default();
+            match casting {
+                Casting::Single => {
+                    for r in band {
+                        add(bvh
+                            .closest(&ray(r), R::INFINITY, &mut counts)
+                            .map(|h| h.1.t));
+                    }
+                }
+                Casting::Packets => {
+                    let rows = band.len() / width;
+                    for y0 in (0..rows).step_by(SIDE) {
+                        for x0 in (0..width).step_by(SIDE) {
+                            let mut packet = ArrayVec::<TraceRay<R>, PACKET>::new();
+                            for y in y0..(y0 + SIDE).min(rows) {
+                                for x in x0..(x0 + SIDE).min(width) {
+                                    packet.push(ray(&band[y * width + x]));
+                                }
+                            }
+                            for hit in bvh.closest_packet(&packet, R::INFINITY, &mut counts) {
+                                add(hit.map(|h| h.1.t));
+                            }
+                        }
+                    }
                 }
             }
+            s.counts = counts;
             s
         })
         .reduce(CastSummary::default, |mut a, b| {
@@ -159,7 +203,15 @@ mod tests {
         let scene = icosphere_scene(4, film(64, 36));
         let rays = primary_rays(&scene).unwrap();
         let bvh = Bvh::<f32>::build(&scene);
-        let s = cast(&bvh, &rays);
+        let s = cast(&bvh, &rays, 64, Casting::Packets);
+        let single = cast(&bvh, &rays, 64, Casting::Single);
+        assert_eq!(s.hits, single.hits);
+        assert!(
+            (s.t_sum - single.t_sum).abs() < 1e-9 * s.t_sum,
+            "{} {}",
+            s.t_sum,
+            single.t_sum
+        );
         // The silhouette's half-angle is asin(1/3); the frame's is 15° vertically, so every row
         // hits in the middle column and the sphere covers 60-80 % of the frame.
         let share = s.hits as f64 / rays.len() as f64;
@@ -167,7 +219,7 @@ mod tests {
         let mean_t = s.t_sum / s.hits as f64;
         assert!((2.0..2.25).contains(&mean_t), "{mean_t}");
         // The same in f64 over the same f32 rays: the same hits to within edge rays.
-        let s64 = cast(&Bvh::<f64>::build(&scene), &rays);
+        let s64 = cast(&Bvh::<f64>::build(&scene), &rays, 64, Casting::Packets);
         assert!(s64.hits.abs_diff(s.hits) <= 2, "{} {}", s64.hits, s.hits);
     }
 

@@ -3,6 +3,7 @@
 //! unless `TOOLKIT_REQUIRE_SHARED=1` (set by `.ci/run`), which turns a missing corpus into a failure.
 
 mod lecture;
+mod packets;
 mod perspective;
 mod scenes;
 mod trace;

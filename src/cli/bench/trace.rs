@@ -15,7 +15,7 @@ use toolkit::trace::parse::{self, Options};
 use toolkit::trace::real::{Precision, Real};
 use toolkit::trace::render::{RenderOptions, render};
 use toolkit::trace::scene::{FilmSize, Light, Scene};
-use toolkit::trace::throughput::{self, CastSummary, RayF32};
+use toolkit::trace::throughput::{self, CastSummary, Casting, RayF32};
 
 use super::super::common::print_json;
 use super::super::trace::PrecisionArg;
@@ -60,6 +60,10 @@ pub struct TraceArgs {
     /// of Mitsuba's `direct` integrator that benches/peers/trace.py compares with.
     #[arg(long, requires = "shade")]
     direct_only: bool,
+    /// Cast the closest-hit batch one ray at a time instead of in 4x4-tile packets (the same
+    /// hits; for comparing the two traversals).
+    #[arg(long)]
+    single_rays: bool,
     /// Floating-point type of the BVH and the intersections.
     #[arg(long, value_enum, default_value_t = PrecisionArg::F32)]
     precision: PrecisionArg,
@@ -159,6 +163,12 @@ fn measure<R: Real>(
     let triangles = bvh.primitive_count();
     let mut summary = CastSummary::default();
     let mut rows = Vec::new();
+    let width = scene.film.width as usize;
+    let casting = if args.single_rays {
+        Casting::Single
+    } else {
+        Casting::Packets
+    };
     for &threads in &args.threads {
         let pool = pool(Some(threads))?;
         let mut cpu = Vec::new();
@@ -169,7 +179,7 @@ fn measure<R: Real>(
             |_| (),
             |_| {
                 let before = process_cpu_s();
-                let s = pool.install(|| throughput::cast(&bvh, rays));
+                let s = pool.install(|| throughput::cast(&bvh, rays, width, casting));
                 cpu.push(cpu_ms_since(before));
                 Ok(s)
             },
@@ -195,6 +205,7 @@ fn measure<R: Real>(
         "height": scene.film.height,
         "precision": format!("{:?}", Precision::from(args.precision)).to_lowercase(),
         "direct_only": args.direct_only,
+        "casting": if args.single_rays { "single" } else { "packets" },
         "triangles": triangles,
         "rays": rays.len(),
         "hits": summary.hits,

@@ -12,7 +12,7 @@
 
 use multiversion::multiversion;
 
-use super::{Bvh, PrimitiveHit, TraversalCounts};
+use super::{Bvh, PACKET, PrimitiveHit, TraversalCounts};
 use crate::trace::geom::ray::TraceRay;
 use crate::trace::real::Real;
 
@@ -36,6 +36,35 @@ pub(super) fn any_hit<R: Real>(
     counts: &mut TraversalCounts,
 ) -> bool {
     bvh.any_hit_portable(ray, t_max, counts)
+}
+
+/// [`Bvh::closest_packet`] for the best target this CPU has (AVX-512: a packet's 16 f32 lanes
+/// in one register).
+#[multiversion(targets(
+    "x86_64+avx512f+avx512bw+avx512vl+avx512dq+avx2+bmi1+bmi2+lzcnt+popcnt",
+    "x86_64+avx2+bmi1+bmi2+lzcnt+popcnt"
+))]
+pub(super) fn closest_packet<R: Real>(
+    bvh: &Bvh<R>,
+    rays: &[TraceRay<R>],
+    t_max: R,
+    counts: &mut TraversalCounts,
+) -> [Option<(usize, PrimitiveHit<R>)>; PACKET] {
+    bvh.closest_packet_portable(rays, t_max, counts)
+}
+
+/// [`Bvh::any_hit_packet`] for the best target this CPU has.
+#[multiversion(targets(
+    "x86_64+avx512f+avx512bw+avx512vl+avx512dq+avx2+bmi1+bmi2+lzcnt+popcnt",
+    "x86_64+avx2+bmi1+bmi2+lzcnt+popcnt"
+))]
+pub(super) fn any_hit_packet<R: Real>(
+    bvh: &Bvh<R>,
+    rays: &[TraceRay<R>],
+    t_max: &[R],
+    counts: &mut TraversalCounts,
+) -> [bool; PACKET] {
+    bvh.any_hit_packet_portable(rays, t_max, counts)
 }
 
 #[cfg(test)]

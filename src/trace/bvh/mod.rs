@@ -11,7 +11,10 @@
 
 mod build;
 mod dispatch;
+mod packet;
 mod wide;
+
+pub use packet::PACKET;
 
 use arrayvec::ArrayVec;
 
@@ -20,7 +23,7 @@ use super::geom::bounds::Bounds;
 use super::geom::ray::TraceRay;
 use super::geom::sphere::SphereGeom;
 use super::geom::triangle::{LaneHits, TriangleGeom, TriangleHit, TriangleLanes, intersect_lanes};
-use super::real::{Real, Vector};
+use super::real::{self, Real, Vector};
 use super::scene::Scene;
 use build::{BuildItem, MAX_DEPTH, MAX_LEAF, Node};
 use wide::{LEAF, SlabRay, W, WideNode};
@@ -83,6 +86,67 @@ struct Leaf {
     first: u32,
     triangles: u8,
     spheres: u8,
+}
+
+/// How far boxes are opened for a ray whose hits must lie below `t`: `t` enlarged by 1 + 2γ(3),
+/// as the slab test enlarges far distances. A box's entry distance is rounded up to a few ulps
+/// above the exact one, so a triangle touching the box where the ray enters (a vertex or edge
+/// it shares with the closest hit so far) can hit at a distance just below the box's computed
+/// entry; culling at `t` itself would then skip it or not depending on the visiting order, and
+/// the closest-hit rule would not decide the tie.
+#[inline(always)]
+fn cull_limit<R: Real>(t: R) -> R {
+    t * (R::ONE + R::from_f64(2.0) * real::gamma::<R>(3))
+}
+
+/// The closest hit so far of one ray, and the rule every traversal (one ray or a packet) folds
+/// hits in by: the **least distance, and on equal distances the least primitive index** (leaf
+/// order). The rule does not depend on the order leaves are visited in, so a packet, which
+/// visits them in its own order, finds what the ray alone finds.
+#[derive(Debug, Clone, Copy)]
+struct Best<R: Real> {
+    /// The distance limit: `t_max` until a hit, then the hit's distance.
+    t: R,
+    /// The hit's primitive index and barycentrics (triangles).
+    hit: Option<(usize, Option<[R; 3]>)>,
+}
+
+impl<R: Real> Best<R> {
+    fn new(t_max: R) -> Best<R> {
+        Best {
+            t: t_max,
+            hit: None,
+        }
+    }
+
+    /// The limit to test primitives with: hits must be below it. After a hit, its next float,
+    /// so an equal distance is still seen (and then decided by index).
+    #[inline(always)]
+    fn limit(&self) -> R {
+        if self.hit.is_some() {
+            self.t.next_up()
+        } else {
+            self.t
+        }
+    }
+
+    /// Keep primitive `index` hit at `t` (+∞: no hit) if it wins by the rule.
+    #[inline(always)]
+    fn offer(&mut self, index: usize, t: R, b: Option<[R; 3]>) {
+        let wins = match self.hit {
+            None => t < self.t,
+            Some((i, _)) => t < self.t || (t == self.t && index < i),
+        };
+        if wins {
+            self.t = t;
+            self.hit = Some((index, b));
+        }
+    }
+
+    fn hit(&self) -> Option<(usize, PrimitiveHit<R>)> {
+        let (index, b) = self.hit?;
+        Some((index, PrimitiveHit { t: self.t, b }))
+    }
 }
 
 /// The hierarchy and the primitives in leaf order.
@@ -206,11 +270,16 @@ impl<R: Real> Bvh<R> {
         counts: &mut TraversalCounts,
     ) -> Option<SurfaceHit<R>> {
         let (index, hit) = self.closest(ray, t_max, counts)?;
-        Some(match (&self.primitives[index], hit.b) {
+        Some(self.complete(ray, index, &hit))
+    }
+
+    /// The surface at primitive `index`'s hit by `ray`.
+    fn complete(&self, ray: &TraceRay<R>, index: usize, hit: &PrimitiveHit<R>) -> SurfaceHit<R> {
+        match (&self.primitives[index], hit.b) {
             (Primitive::Sphere(s), _) => s.complete(ray.origin, ray.dir, hit.t),
             (Primitive::Triangle(tri), Some(b)) => tri.complete(&TriangleHit { t: hit.t, b }),
             (Primitive::Triangle(_), None) => unreachable!("triangle hits carry barycentrics"),
-        })
+        }
     }
 
     /// The closest hit's primitive index (in leaf order) and distance, without completing it:
@@ -232,27 +301,12 @@ impl<R: Real> Bvh<R> {
         t_max: R,
         counts: &mut TraversalCounts,
     ) -> Option<(usize, PrimitiveHit<R>)> {
-        let mut best_t = t_max;
-        let mut best: Option<(usize, Option<[R; 3]>)> = None;
+        let mut best = Best::new(t_max);
         self.traverse(ray, counts, |leaf| {
-            let (first, hits) = self.leaf_triangles(leaf, ray, best_t);
-            // The nearest lane; the lowest on a tie, as testing them in order would keep.
-            for l in 0..MAX_LEAF {
-                if hits.t[l] < best_t {
-                    best_t = hits.t[l];
-                    best = Some((first + l, Some(hits.b.map(|b| b[l]))));
-                }
-            }
-            for (i, s) in self.leaf_spheres(leaf) {
-                if let Some(t) = s.intersect(ray.origin, ray.dir, best_t) {
-                    best_t = t;
-                    best = Some((i, None));
-                }
-            }
-            (false, best_t)
+            self.leaf_closest(leaf, ray, &mut best);
+            (false, best.t)
         });
-        let (index, b) = best?;
-        Some((index, PrimitiveHit { t: best_t, b }))
+        best.hit()
     }
 
     /// The primitives in leaf order.
@@ -271,14 +325,36 @@ impl<R: Real> Bvh<R> {
     fn any_hit_portable(&self, ray: &TraceRay<R>, t_max: R, counts: &mut TraversalCounts) -> bool {
         let mut found = false;
         self.traverse(ray, counts, |leaf| {
-            let (_, hits) = self.leaf_triangles(leaf, ray, t_max);
-            found = hits.t.iter().any(|&t| t < t_max)
-                || self
-                    .leaf_spheres(leaf)
-                    .any(|(_, s)| s.intersect(ray.origin, ray.dir, t_max).is_some());
+            found = self.leaf_blocks(leaf, ray, t_max);
             (found, t_max)
         });
         found
+    }
+
+    /// Fold the hits of `leaf`'s primitives into `best` by the closest-hit rule (see [`Best`]).
+    /// The lane test is given the next float above the best distance, so a hit at exactly that
+    /// distance is seen and the tie decided by index.
+    #[inline(always)]
+    fn leaf_closest(&self, leaf: usize, ray: &TraceRay<R>, best: &mut Best<R>) {
+        let (first, hits) = self.leaf_triangles(leaf, ray, best.limit());
+        for l in 0..MAX_LEAF {
+            best.offer(first + l, hits.t[l], Some(hits.b.map(|b| b[l])));
+        }
+        for (i, s) in self.leaf_spheres(leaf) {
+            if let Some(t) = s.intersect(ray.origin, ray.dir, best.limit()) {
+                best.offer(i, t, None);
+            }
+        }
+    }
+
+    /// Whether a primitive of `leaf` lies on the ray in `(0, t_max)`.
+    #[inline(always)]
+    fn leaf_blocks(&self, leaf: usize, ray: &TraceRay<R>, t_max: R) -> bool {
+        let (_, hits) = self.leaf_triangles(leaf, ray, t_max);
+        hits.t.iter().any(|&t| t < t_max)
+            || self
+                .leaf_spheres(leaf)
+                .any(|(_, s)| s.intersect(ray.origin, ray.dir, t_max).is_some())
     }
 
     /// How many primitives the ray meets in `(0, ∞)`, every one counted (the hard cases'
@@ -396,7 +472,7 @@ impl<R: Real> Bvh<R> {
                 if stop {
                     return;
                 }
-                t_limit = limit;
+                t_limit = cull_limit(limit);
             }
         }
     }

@@ -158,8 +158,11 @@ pub fn intersect_lanes<R: Real, const N: usize>(
         let det = e0 + e1 + e2;
         let z = [qz[0][l] * sz, qz[1][l] * sz, qz[2][l] * sz];
         let t_scaled = e0 * z[0] + e1 * z[1] + e2 * z[2];
-        let behind_neg = (det < zero) & ((t_scaled >= zero) | (t_scaled < t_max * det));
-        let behind_pos = (det > zero) & ((t_scaled <= zero) | (t_scaled > t_max * det));
+        // Only the sign: pbrt's early `t_scaled` against `t_max·det` is left to `t >= t_max`
+        // below, so whether a lane hits below a limit depends on its `t` alone and the
+        // closest hit cannot depend on the order leaves are tested in.
+        let behind_neg = (det < zero) & (t_scaled >= zero);
+        let behind_pos = (det > zero) & (t_scaled <= zero);
         let inv_det = R::ONE / det;
         let t = t_scaled * inv_det;
         // Reject t not provably positive (pbrt-v4's bound on the error of t).

@@ -1,0 +1,264 @@
+//! Packets against single rays: every lane's primitive, distance and barycentrics, and every
+//! lane's shadow answer, must be the lone ray's, on random, coherent and edge-aimed rays, in
+//! both precisions.
+
+use super::*;
+use crate::trace::bvh::Primitive;
+use crate::trace::generate::Mesh;
+use crate::trace::geom::sphere::SphereGeom;
+use crate::trace::geom::triangle::TriangleGeom;
+use glam::DVec3;
+
+fn rng(seed: &mut u64) -> f64 {
+    *seed ^= *seed << 13;
+    *seed ^= *seed >> 7;
+    *seed ^= *seed << 17;
+    (*seed >> 11) as f64 / (1u64 << 53) as f64
+}
+
+/// Triangles (sides up to 3) and spheres in a 20-unit cube.
+fn soup<R: Real>(seed: &mut u64, n: usize) -> Vec<Primitive<R>> {
+    (0..n)
+        .map(|k| {
+            let c = DVec3::new(rng(seed), rng(seed), rng(seed)) * 20.0 - 10.0;
+            if k % 7 == 0 {
+                Primitive::Sphere(SphereGeom {
+                    center: R::V::from_dvec3(c),
+                    radius: R::from_f64(0.1 + rng(seed)),
+                    material: k as u32,
+                })
+            } else {
+                let mut d = || (DVec3::new(rng(seed), rng(seed), rng(seed)) - 0.5) * 3.0;
+                Primitive::Triangle(TriangleGeom {
+                    p: [c, c + d(), c + d()].map(R::V::from_dvec3),
+                    n: None,
+                    material: k as u32,
+                })
+            }
+        })
+        .collect()
+}
+
+/// The icosphere of `n` subdivisions, radius `r` at `c`, as triangles.
+fn sphere_mesh<R: Real>(n: u32, c: DVec3, r: f64) -> (Mesh, Vec<Primitive<R>>) {
+    let mesh = Mesh::icosphere(n);
+    let prims = mesh
+        .faces
+        .iter()
+        .map(|f| {
+            Primitive::Triangle(TriangleGeom {
+                p: f.map(|i| R::V::from_dvec3(c + mesh.vertices[i as usize] * r)),
+                n: None,
+                material: 0,
+            })
+        })
+        .collect();
+    (mesh, prims)
+}
+
+/// Cast `rays` in packets of `size` (the last one partial) both ways, assert every answer is the
+/// same, and return (closest hits, shadow rays blocked within `shadow_t`).
+fn same_as_single<R: Real>(
+    bvh: &Bvh<R>,
+    rays: &[TraceRay<R>],
+    size: usize,
+    shadow_t: f64,
+) -> (usize, usize) {
+    let (mut hits, mut blocked) = (0, 0);
+    let mut counts = TraversalCounts::default();
+    for (p, packet) in rays.chunks(size).enumerate() {
+        let got = bvh.closest_packet(packet, R::INFINITY, &mut counts);
+        let full = bvh.closest_hit_packet(packet, R::INFINITY, &mut counts);
+        // Per-lane limits: some lanes shorter than others.
+        let limits: Vec<R> = (0..packet.len())
+            .map(|l| R::from_f64(shadow_t * (1.0 + (l % 3) as f64)))
+            .collect();
+        let shadow = bvh.any_hit_packet(packet, &limits, &mut counts);
+        for (l, ray) in packet.iter().enumerate() {
+            let want = bvh.closest(ray, R::INFINITY, &mut counts);
+            assert_eq!(got[l], want, "packet {p} lane {l}: {ray:?}");
+            assert_eq!(full[l], bvh.closest_hit(ray, R::INFINITY, &mut counts));
+            let b = bvh.any_hit(ray, limits[l], &mut counts);
+            assert_eq!(shadow[l], b, "packet {p} lane {l} shadow: {ray:?}");
+            hits += want.is_some() as usize;
+            blocked += b as usize;
+        }
+        for l in packet.len()..PACKET {
+            assert_eq!((got[l], shadow[l]), (None, false), "unused lane {l}");
+        }
+    }
+    (hits, blocked)
+}
+
+/// A pinhole's rays from `eye` over a `w`×`h` grid toward −z, in 4×4 tiles (the renderer's
+/// packet shape), so each packet is coherent.
+fn camera_rays<R: Real>(eye: DVec3, w: usize, h: usize, half: f64) -> Vec<TraceRay<R>> {
+    let mut rays = Vec::new();
+    for ty in (0..h).step_by(4) {
+        for tx in (0..w).step_by(4) {
+            for y in ty..(ty + 4).min(h) {
+                for x in tx..(tx + 4).min(w) {
+                    let u = ((x as f64 + 0.5) / w as f64 * 2.0 - 1.0) * half * w as f64 / h as f64;
+                    let v = ((y as f64 + 0.5) / h as f64 * 2.0 - 1.0) * half;
+                    let d = DVec3::new(u, -v, -1.0).normalize();
+                    rays.push(TraceRay::new(R::V::from_dvec3(eye), R::V::from_dvec3(d)));
+                }
+            }
+        }
+    }
+    rays
+}
+
+fn random_rays<R: Real>(seed: &mut u64, n: usize) -> Vec<TraceRay<R>> {
+    (0..n)
+        .map(|_| {
+            let o = DVec3::new(rng(seed), rng(seed), rng(seed)) * 30.0 - 15.0;
+            let d = (DVec3::new(rng(seed), rng(seed), rng(seed)) - 0.5).normalize();
+            TraceRay::new(R::V::from_dvec3(o), R::V::from_dvec3(d))
+        })
+        .collect()
+}
+
+fn random_and_coherent<R: Real>() {
+    let mut seed = 0x1234_5678_9abc_def1;
+    let bvh = Bvh::<R>::from_primitives(soup(&mut seed, 2000));
+    // Incoherent rays: every lane goes its own way.
+    let rays = random_rays::<R>(&mut seed, 3000);
+    for size in [PACKET, 5] {
+        let (hits, blocked) = same_as_single(&bvh, &rays, size, 3.0);
+        assert!(hits > 800 && blocked > 300, "{hits} {blocked}");
+    }
+    // Coherent camera rays into the soup, from outside and from inside it.
+    for eye in [DVec3::new(0.0, 0.0, 25.0), DVec3::new(0.5, -0.3, 2.0)] {
+        let rays = camera_rays::<R>(eye, 48, 30, 0.5);
+        let (hits, _) = same_as_single(&bvh, &rays, PACKET, 4.0);
+        assert!(hits > 500, "{hits}");
+    }
+}
+
+#[test]
+fn packets_find_what_single_rays_find_on_random_and_coherent_rays() {
+    random_and_coherent::<f32>();
+    random_and_coherent::<f64>();
+}
+
+/// Rays from two points inside an icosphere aimed exactly at its vertices and edge midpoints
+/// (neighbouring targets in one packet), and camera rays from outside: the same triangle and
+/// distance as single rays, and none of the inside rays misses.
+fn edges_and_vertices<R: Real>() {
+    let center = DVec3::new(-1.3, 0.4, 2.2);
+    let (mesh, prims) = sphere_mesh::<R>(3, center, 1.5);
+    let bvh = Bvh::from_primitives(prims);
+    let v = |i: u32| R::V::from_dvec3(center + mesh.vertices[i as usize] * 1.5);
+    let mut targets: Vec<R::V> = (0..mesh.vertices.len() as u32).map(v).collect();
+    for f in &mesh.faces {
+        for k in 0..3 {
+            let (a, b) = (v(f[k]), v(f[(k + 1) % 3]));
+            targets.push(a + (b - a) * R::from_f64(0.5));
+        }
+    }
+    for origin in [center, center + DVec3::new(0.3, -0.2, 0.5)] {
+        let o = R::V::from_dvec3(origin);
+        let rays: Vec<TraceRay<R>> = targets
+            .iter()
+            .map(|&t| TraceRay::new(o, (t - o).normalize()))
+            .collect();
+        let (hits, _) = same_as_single(&bvh, &rays, PACKET, 1.0);
+        assert_eq!(hits, rays.len(), "an edge or vertex ray fell through");
+    }
+    let rays = camera_rays::<R>(center + DVec3::new(0.0, 0.0, 6.0), 64, 40, 0.3);
+    let (hits, _) = same_as_single(&bvh, &rays, PACKET, 1.0);
+    assert!(hits > 800, "{hits}");
+}
+
+#[test]
+fn packets_find_what_single_rays_find_at_shared_edges_and_vertices() {
+    edges_and_vertices::<f32>();
+    edges_and_vertices::<f64>();
+}
+
+/// Two copies of each of two triangles (the same vertices, so every ray hits a pair at exactly
+/// one distance): single rays and packets both answer with the lower index of the pair,
+/// whatever order the leaves are visited in.
+#[test]
+fn equal_distances_go_to_the_lowest_index() {
+    let tri = |z: f64, m: u32| {
+        Primitive::Triangle(TriangleGeom::<f32> {
+            p: [
+                DVec3::new(-1.0, -1.0, z),
+                DVec3::new(1.0, -1.0, z),
+                DVec3::new(0.0, 1.0, z),
+            ]
+            .map(|p| p.as_vec3()),
+            n: None,
+            material: m,
+        })
+    };
+    // Enough filler that the copies land in different leaves.
+    let mut seed = 99;
+    let mut prims = soup::<f32>(&mut seed, 200);
+    prims.retain(|p| match p {
+        Primitive::Triangle(t) => t.p.iter().all(|v| v.z.abs() > 2.0),
+        Primitive::Sphere(s) => s.center.z.abs() > 3.5,
+    });
+    prims.extend([tri(0.0, 1000), tri(0.0, 1001), tri(0.0, 1002)]);
+    let bvh = Bvh::from_primitives(prims);
+    let index_of = |m: u32| {
+        bvh.primitives()
+            .iter()
+            .position(|p| matches!(p, Primitive::Triangle(t) if t.material == m))
+            .unwrap()
+    };
+    let lowest = [1000, 1001, 1002].map(index_of).into_iter().min().unwrap();
+    let mut rays = Vec::new();
+    for (i, o) in [(0.0, 0.0, 5.0), (0.1, -0.2, -5.0), (0.2, 0.1, 3.0)]
+        .into_iter()
+        .enumerate()
+    {
+        for k in 0..5 {
+            let o = DVec3::from(o).as_vec3();
+            let target = glam::Vec3::new(0.05 * k as f32 - 0.1, 0.03 * i as f32, 0.0);
+            rays.push(TraceRay::<f32>::new(o, (target - o).normalize()));
+        }
+    }
+    let mut counts = TraversalCounts::default();
+    let got = bvh.closest_packet(&rays, f32::INFINITY, &mut counts);
+    for (l, ray) in rays.iter().enumerate() {
+        let single = bvh.closest(ray, f32::INFINITY, &mut counts).unwrap();
+        assert_eq!(single.0, lowest, "ray {l}");
+        assert_eq!(got[l], Some(single), "ray {l}");
+    }
+}
+
+/// The lanes' slab test is the node test, ray by ray, bit for bit.
+#[test]
+fn lane_slab_test_is_the_node_test_per_ray() {
+    let mut seed = 5;
+    let bvh = Bvh::<f32>::from_primitives(soup(&mut seed, 500));
+    let mut rays = random_rays::<f32>(&mut seed, PACKET - 3);
+    // Axis-parallel rays starting on box planes: the NaN rule.
+    let node = &bvh.nodes[0];
+    let face = glam::Vec3::new(node.bounds[0][0][0], 0.0, -20.0);
+    rays.push(TraceRay::new(face, glam::Vec3::Z));
+    rays.push(TraceRay::new(face, -glam::Vec3::X));
+    rays.push(TraceRay::new(
+        glam::Vec3::ZERO,
+        glam::Vec3::new(-0.0, 0.0, 1.0),
+    ));
+    let slab = SlabLanes::new(&rays);
+    let mut checked = 0;
+    for node in bvh.nodes.iter().take(50) {
+        for limit in [f32::INFINITY, 7.0] {
+            let lane = (0..W).map(|c| slab.child_hits(node, c, &[limit; PACKET]));
+            let lane: Vec<[f32; PACKET]> = lane.collect();
+            for (l, ray) in rays.iter().enumerate() {
+                let t = node.hit(&super::super::wide::SlabRay::new(ray), limit);
+                for c in 0..W {
+                    assert_eq!(lane[c][l].to_bits(), t[c].to_bits(), "lane {l} child {c}");
+                    checked += 1;
+                }
+            }
+        }
+    }
+    assert!(checked >= 50 * 2 * PACKET * W / 2, "{checked}");
+}
