@@ -30,6 +30,14 @@ use super::real::{Real, Vector};
 use super::scene::Rgb;
 use super::stats::RayCounts;
 
+/// What [`Integrator::primary_packet`] reuses from packet to packet: per light, the shadow rays
+/// gathered (lane, ray, limit) and the lanes found blocked.
+#[derive(Debug, Default)]
+pub struct PacketScratch<R: Real> {
+    shadow: Vec<ArrayVec<(usize, TraceRay<R>, R), PACKET>>,
+    blocked: Vec<[bool; PACKET]>,
+}
+
 /// Traces rays through one scene.
 #[derive(Debug, Clone, Copy)]
 pub struct Integrator<'a, R: Real> {
@@ -51,7 +59,13 @@ impl<R: Real> Integrator<'_, R> {
     /// traced as one packet, and the shadow rays of their hits toward each light as one packet
     /// per light (rays to one light start close together and converge or run parallel);
     /// mirror and refracted rays, which diverge, are traced one by one as in `primary`.
-    pub fn primary_packet(&self, rays: &[(DVec3, DVec3)], out: &mut [Rgb], counts: &mut RayCounts) {
+    pub fn primary_packet(
+        &self,
+        rays: &[(DVec3, DVec3)],
+        out: &mut [Rgb],
+        scratch: &mut PacketScratch<R>,
+        counts: &mut RayCounts,
+    ) {
         counts.primary += rays.len() as u64;
         let trace: ArrayVec<TraceRay<R>, PACKET> = rays
             .iter()
@@ -63,8 +77,11 @@ impl<R: Real> Integrator<'_, R> {
         // Pass 1: the shadow rays `direct` would cast, gathered per light (`direct` run with a
         // recorder in place of the test, its counts and colour discarded).
         let lights = self.plan.lights.len();
-        let mut shadow: Vec<ArrayVec<(usize, TraceRay<R>, R), PACKET>> =
-            (0..lights).map(|_| ArrayVec::new()).collect();
+        let PacketScratch { shadow, blocked } = scratch;
+        shadow.resize_with(lights, ArrayVec::new);
+        shadow.iter_mut().for_each(ArrayVec::clear);
+        blocked.clear();
+        blocked.resize(lights, [false; PACKET]);
         for (l, (hit, &(_, d))) in hits.iter().zip(rays).enumerate() {
             let Some(hit) = hit else { continue };
             let (m, n) = self.facing(hit, d);
@@ -77,7 +94,6 @@ impl<R: Real> Integrator<'_, R> {
                 });
             }
         }
-        let mut blocked = vec![[false; PACKET]; lights];
         for (j, rays) in shadow.iter().enumerate() {
             if rays.is_empty() {
                 continue;

@@ -16,7 +16,7 @@ use rayon::prelude::*;
 
 use super::bvh::{Bvh, PACKET};
 use super::film::Film;
-use super::integrator::Integrator;
+use super::integrator::{Integrator, PacketScratch};
 use super::plan::Plan;
 use super::real::{Precision, Real};
 use super::region::Region;
@@ -278,6 +278,7 @@ fn tile_in_packets<R: Real>(
     let mut offsets: Vec<Vec<[f64; 2]>> = (0..PACKET).map(|_| Vec::with_capacity(n)).collect();
     let mut rays: ArrayVec<(DVec3, DVec3), PACKET> = ArrayVec::new();
     let mut colors = [Rgb::ZERO; PACKET];
+    let mut scratch = PacketScratch::default();
     for by in (0..th).step_by(SIDE as usize) {
         for bx in (0..tw).step_by(SIDE as usize) {
             block.clear();
@@ -296,7 +297,7 @@ fn tile_in_packets<R: Real>(
                     let ray = camera.ray(f64::from(x) + dx, f64::from(y) + dy);
                     rays.push((ray.origin, ray.dir));
                 }
-                integrator.primary_packet(&rays, &mut colors, counts);
+                integrator.primary_packet(&rays, &mut colors, &mut scratch, counts);
                 for (sum, &c) in sums.iter_mut().zip(&colors[..block.len()]) {
                     *sum += c;
                 }

@@ -94,15 +94,72 @@ impl<R: Real> SlabLanes<R> {
     }
 }
 
-/// The lanes of `mask`, lowest first.
-fn lanes(mut mask: Mask) -> impl Iterator<Item = usize> {
-    std::iter::from_fn(move || {
-        (mask != 0).then(|| {
-            let l = mask.trailing_zeros() as usize;
-            mask &= mask - 1;
-            l
-        })
-    })
+/// What a packet traversal does at a leaf.
+trait LeafVisit<R: Real> {
+    /// Test `leaf` for the lanes of `mask`, lowering their limits; whether to stop.
+    fn visit(&mut self, bvh: &Bvh<R>, leaf: usize, mask: Mask, limit: &mut [R; PACKET]) -> bool;
+}
+
+/// The lowest lane of a non-empty `mask`, removed from it.
+#[inline(always)]
+fn pop_lane(mask: &mut Mask) -> usize {
+    let l = mask.trailing_zeros() as usize;
+    *mask &= *mask - 1;
+    l
+}
+
+/// Closest hits: each lane's [`Best`], its limit following its best distance.
+struct Closest<'a, R: Real> {
+    rays: &'a [TraceRay<R>],
+    best: [Best<R>; PACKET],
+}
+
+impl<R: Real> LeafVisit<R> for Closest<'_, R> {
+    #[inline(always)]
+    fn visit(
+        &mut self,
+        bvh: &Bvh<R>,
+        leaf: usize,
+        mut mask: Mask,
+        limit: &mut [R; PACKET],
+    ) -> bool {
+        while mask != 0 {
+            let l = pop_lane(&mut mask);
+            bvh.leaf_closest(leaf, &self.rays[l], &mut self.best[l]);
+            limit[l] = cull_limit(self.best[l].t);
+        }
+        false
+    }
+}
+
+/// Shadow answers: a lane is done (its limit −∞, never active again) at its first blocker,
+/// the packet when every lane is.
+struct AnyHit<'a, R: Real> {
+    rays: &'a [TraceRay<R>],
+    t_max: &'a [R],
+    found: [bool; PACKET],
+    open: Mask,
+}
+
+impl<R: Real> LeafVisit<R> for AnyHit<'_, R> {
+    #[inline(always)]
+    fn visit(
+        &mut self,
+        bvh: &Bvh<R>,
+        leaf: usize,
+        mut mask: Mask,
+        limit: &mut [R; PACKET],
+    ) -> bool {
+        while mask != 0 {
+            let l = pop_lane(&mut mask);
+            if bvh.leaf_blocks(leaf, &self.rays[l], self.t_max[l]) {
+                self.found[l] = true;
+                limit[l] = R::NEG_INFINITY;
+                self.open &= !(1 << l);
+            }
+        }
+        self.open == 0
+    }
 }
 
 impl<R: Real> Bvh<R> {
@@ -152,16 +209,12 @@ impl<R: Real> Bvh<R> {
         t_max: R,
         counts: &mut TraversalCounts,
     ) -> [Option<(usize, PrimitiveHit<R>)>; PACKET] {
-        let mut best = [Best::new(t_max); PACKET];
-        let limit = [cull_limit(t_max); PACKET];
-        self.traverse_packet(rays, limit, counts, |leaf, mask, limit| {
-            for l in lanes(mask) {
-                self.leaf_closest(leaf, &rays[l], &mut best[l]);
-                limit[l] = cull_limit(best[l].t);
-            }
-            false
-        });
-        best.map(|b| b.hit())
+        let mut visit = Closest {
+            rays,
+            best: [Best::new(t_max); PACKET],
+        };
+        self.traverse_packet(rays, [cull_limit(t_max); PACKET], counts, &mut visit);
+        visit.best.map(|b| b.hit())
     }
 
     /// [`Bvh::any_hit_packet`] as written, inlined into each compilation `dispatch.rs` chooses
@@ -174,28 +227,23 @@ impl<R: Real> Bvh<R> {
         counts: &mut TraversalCounts,
     ) -> [bool; PACKET] {
         assert_eq!(rays.len(), t_max.len(), "one limit per ray");
-        let mut found = [false; PACKET];
         let mut limit = [R::NEG_INFINITY; PACKET];
         for (limit, &t) in limit.iter_mut().zip(t_max) {
             *limit = cull_limit(t);
         }
-        let mut open = (1 << rays.len()) - 1;
-        self.traverse_packet(rays, limit, counts, |leaf, mask, limit| {
-            for l in lanes(mask) {
-                if self.leaf_blocks(leaf, &rays[l], t_max[l]) {
-                    found[l] = true;
-                    // Done: a lane whose limit is −∞ is never active again.
-                    limit[l] = R::NEG_INFINITY;
-                    open &= !(1 << l);
-                }
-            }
-            open == 0
-        });
-        found
+        let mut visit = AnyHit {
+            rays,
+            t_max,
+            found: [false; PACKET],
+            open: (1 << rays.len()) - 1,
+        };
+        self.traverse_packet(rays, limit, counts, &mut visit);
+        visit.found
     }
 
-    /// Visit the leaves the packet's rays reach, calling `visit(leaf, active lanes, limits)`,
-    /// which may lower the lanes' limits and returns whether to stop. A child is pushed when any
+    /// Visit the leaves the packet's rays reach with `visit` (a trait rather than a closure, so
+    /// the leaf tests are inlined into the traversal's dispatched compilation), which may lower
+    /// the lanes' limits and says when to stop. A child is pushed when any
     /// lane enters it within its limit, with every lane's entry distance; when popped, the lanes
     /// still active are those whose entry is within their (possibly lowered) limit.
     #[inline(always)]
@@ -204,7 +252,7 @@ impl<R: Real> Bvh<R> {
         rays: &[TraceRay<R>],
         mut limit: [R; PACKET],
         counts: &mut TraversalCounts,
-        mut visit: impl FnMut(usize, Mask, &mut [R; PACKET]) -> bool,
+        visit: &mut impl LeafVisit<R>,
     ) {
         assert!(rays.len() <= PACKET, "at most {PACKET} rays per packet");
         if self.nodes.is_empty() || rays.is_empty() {
@@ -221,8 +269,10 @@ impl<R: Real> Bvh<R> {
             let node = &self.nodes[current];
             counts.node_tests += node.children() * u64::from(mask.count_ones());
             let mut lane_limit = [R::NEG_INFINITY; PACKET];
-            for l in lanes(mask) {
-                lane_limit[l] = limit[l];
+            for l in 0..PACKET {
+                if mask >> l & 1 != 0 {
+                    lane_limit[l] = limit[l];
+                }
             }
             // The entered children, sorted by the packet's least entry distance, farthest first.
             let mut entered = [(0u32, R::ZERO, [R::ZERO; PACKET]); W];
@@ -268,7 +318,7 @@ impl<R: Real> Bvh<R> {
                 let lf = &self.leaves[leaf];
                 counts.primitive_tests += (u64::from(lf.triangles) + u64::from(lf.spheres))
                     * u64::from(active.count_ones());
-                if visit(leaf, active, &mut limit) {
+                if visit.visit(self, leaf, active, &mut limit) {
                     return;
                 }
             }
