@@ -340,6 +340,12 @@ impl<R: Real> Bvh<R> {
         for l in 0..MAX_LEAF {
             best.offer(first + l, hits.t[l], Some(hits.b.map(|b| b[l])));
         }
+        self.leaf_closest_spheres(leaf, ray, best);
+    }
+
+    /// The sphere half of [`Bvh::leaf_closest`].
+    #[inline(always)]
+    fn leaf_closest_spheres(&self, leaf: usize, ray: &TraceRay<R>, best: &mut Best<R>) {
         for (i, s) in self.leaf_spheres(leaf) {
             if let Some(t) = s.intersect(ray.origin, ray.dir, best.limit()) {
                 best.offer(i, t, None);

@@ -25,10 +25,12 @@
 
 use arrayvec::ArrayVec;
 
+use super::build::MAX_LEAF;
 use super::wide::{EMPTY, LEAF, W, WideNode};
 use super::{Best, Bvh, PrimitiveHit, STACK, TraversalCounts, cull_limit};
 use crate::trace::geom::SurfaceHit;
 use crate::trace::geom::ray::TraceRay;
+use crate::trace::geom::triangle::{LaneHits, TriangleLanes, sheared_lanes};
 use crate::trace::real::{Real, Vector, gamma};
 
 /// Rays per packet: a 4×4 tile; 16 f32 lanes fill one AVX-512 register or two AVX2 ones.
@@ -45,6 +47,10 @@ struct SlabLanes<R: Real> {
     /// box's maximum on that axis.
     neg: [[bool; PACKET]; 3],
     far_scale: R,
+    /// Per lane, the watertight test's axis permutation and shear ([`TraceRay::k`],
+    /// [`TraceRay::shear`]).
+    k: [[u32; PACKET]; 3],
+    shear: [[R; PACKET]; 3],
 }
 
 impl<R: Real> SlabLanes<R> {
@@ -54,16 +60,57 @@ impl<R: Real> SlabLanes<R> {
             inv_dir: [[R::ZERO; PACKET]; 3],
             neg: [[false; PACKET]; 3],
             far_scale: R::ONE + R::from_f64(2.0) * gamma::<R>(3),
+            k: [[0; PACKET]; 3],
+            shear: [[R::ZERO; PACKET]; 3],
         };
         for (l, ray) in rays.iter().enumerate() {
             let (o, inv) = (ray.origin.to_array(), ray.inv_dir.to_array());
+            let shear = ray.shear.to_array();
             for a in 0..3 {
                 s.origin[a][l] = o[a];
                 s.inv_dir[a][l] = inv[a];
                 s.neg[a][l] = inv[a] < R::ZERO;
+                s.k[a][l] = ray.k[a] as u32;
+                s.shear[a][l] = shear[a];
             }
         }
         s
+    }
+
+    /// Triangle `i` of a leaf's pack against every lane's ray, each below its `limit`: the
+    /// watertight test of [`intersect_lanes`](crate::trace::geom::triangle::intersect_lanes)
+    /// with rays in the lanes instead of triangles (the permutation picked per lane), ending in
+    /// the same [`sheared_lanes`], so each lane's answer has the single-ray test's bits.
+    #[inline(always)]
+    fn triangle(
+        &self,
+        pack: &TriangleLanes<R, MAX_LEAF>,
+        i: usize,
+        limit: &[R; PACKET],
+    ) -> LaneHits<R, PACKET> {
+        let mut qx = [[R::ZERO; PACKET]; 3];
+        let mut qy = [[R::ZERO; PACKET]; 3];
+        let mut qz = [[R::ZERO; PACKET]; 3];
+        for v in 0..3 {
+            let c = [pack[v][0][i], pack[v][1][i], pack[v][2][i]];
+            for l in 0..PACKET {
+                let d = [
+                    c[0] - self.origin[0][l],
+                    c[1] - self.origin[1][l],
+                    c[2] - self.origin[2][l],
+                ];
+                let pick = |k: u32| match k {
+                    0 => d[0],
+                    1 => d[1],
+                    _ => d[2],
+                };
+                let (x, y, z) = (pick(self.k[0][l]), pick(self.k[1][l]), pick(self.k[2][l]));
+                qx[v][l] = x + self.shear[0][l] * z;
+                qy[v][l] = y + self.shear[1][l] * z;
+                qz[v][l] = z;
+            }
+        }
+        sheared_lanes(&qx, &qy, &qz, &self.shear[2], limit)
     }
 
     /// Per lane, where the ray enters child `c`'s box within `[0, limit]`, or +∞ when it does
@@ -108,25 +155,50 @@ fn pop_lane(mask: &mut Mask) -> usize {
     l
 }
 
+/// Active lanes from which a leaf's triangles are tested one at a time against all lanes
+/// rather than each lane against the leaf's four: below it most of the 16-lane work is idle.
+const LANES_PER_TRIANGLE: u32 = 4;
+
 /// Closest hits: each lane's [`Best`], its limit following its best distance.
 struct Closest<'a, R: Real> {
     rays: &'a [TraceRay<R>],
+    lanes: &'a SlabLanes<R>,
     best: [Best<R>; PACKET],
 }
 
 impl<R: Real> LeafVisit<R> for Closest<'_, R> {
     #[inline(always)]
-    fn visit(
-        &mut self,
-        bvh: &Bvh<R>,
-        leaf: usize,
-        mut mask: Mask,
-        limit: &mut [R; PACKET],
-    ) -> bool {
-        while mask != 0 {
-            let l = pop_lane(&mut mask);
-            bvh.leaf_closest(leaf, &self.rays[l], &mut self.best[l]);
-            limit[l] = cull_limit(self.best[l].t);
+    fn visit(&mut self, bvh: &Bvh<R>, leaf: usize, mask: Mask, limit: &mut [R; PACKET]) -> bool {
+        if mask.count_ones() >= LANES_PER_TRIANGLE {
+            let first = bvh.leaves[leaf].first as usize;
+            for i in 0..usize::from(bvh.leaves[leaf].triangles) {
+                let mut below = [R::NEG_INFINITY; PACKET];
+                for (l, (below, best)) in below.iter_mut().zip(&self.best).enumerate() {
+                    if mask >> l & 1 != 0 {
+                        *below = best.limit();
+                    }
+                }
+                let hits = self.lanes.triangle(&bvh.packs[leaf], i, &below);
+                let mut m = mask;
+                while m != 0 {
+                    let l = pop_lane(&mut m);
+                    let b = [hits.b[0][l], hits.b[1][l], hits.b[2][l]];
+                    self.best[l].offer(first + i, hits.t[l], Some(b));
+                }
+            }
+            let mut m = mask;
+            while m != 0 {
+                let l = pop_lane(&mut m);
+                bvh.leaf_closest_spheres(leaf, &self.rays[l], &mut self.best[l]);
+                limit[l] = cull_limit(self.best[l].t);
+            }
+        } else {
+            let mut m = mask;
+            while m != 0 {
+                let l = pop_lane(&mut m);
+                bvh.leaf_closest(leaf, &self.rays[l], &mut self.best[l]);
+                limit[l] = cull_limit(self.best[l].t);
+            }
         }
         false
     }
@@ -209,11 +281,19 @@ impl<R: Real> Bvh<R> {
         t_max: R,
         counts: &mut TraversalCounts,
     ) -> [Option<(usize, PrimitiveHit<R>)>; PACKET] {
+        let lanes = SlabLanes::new(rays);
         let mut visit = Closest {
             rays,
+            lanes: &lanes,
             best: [Best::new(t_max); PACKET],
         };
-        self.traverse_packet(rays, [cull_limit(t_max); PACKET], counts, &mut visit);
+        self.traverse_packet(
+            rays,
+            &lanes,
+            [cull_limit(t_max); PACKET],
+            counts,
+            &mut visit,
+        );
         visit.best.map(|b| b.hit())
     }
 
@@ -237,7 +317,7 @@ impl<R: Real> Bvh<R> {
             found: [false; PACKET],
             open: (1 << rays.len()) - 1,
         };
-        self.traverse_packet(rays, limit, counts, &mut visit);
+        self.traverse_packet(rays, &SlabLanes::new(rays), limit, counts, &mut visit);
         visit.found
     }
 
@@ -250,6 +330,7 @@ impl<R: Real> Bvh<R> {
     fn traverse_packet(
         &self,
         rays: &[TraceRay<R>],
+        slab: &SlabLanes<R>,
         mut limit: [R; PACKET],
         counts: &mut TraversalCounts,
         visit: &mut impl LeafVisit<R>,
@@ -261,7 +342,6 @@ impl<R: Real> Bvh<R> {
         for l in &mut limit[rays.len()..] {
             *l = R::NEG_INFINITY;
         }
-        let slab = SlabLanes::new(rays);
         let mut stack = ArrayVec::<(u32, [R; PACKET]), STACK>::new();
         let mut current = 0usize;
         let mut mask: Mask = (1 << rays.len()) - 1;

@@ -126,6 +126,22 @@ pub fn intersect_lanes<R: Real, const N: usize>(
             qz[v][l] = z;
         }
     }
+    sheared_lanes(&qx, &qy, &qz, &[sz; N], &[t_max; N])
+}
+
+/// The rest of the watertight test, lane by lane, on the vertices already moved into each
+/// lane's ray frame (`q[vertex][lane]`), with each lane's `1/dz` shear and distance limit:
+/// [`intersect_lanes`] (one ray, `N` triangles) and the BVH's packets (one triangle, `N` rays)
+/// both end here, so they compute every lane with the same operations.
+#[inline(always)]
+pub fn sheared_lanes<R: Real, const N: usize>(
+    qx: &[[R; N]; 3],
+    qy: &[[R; N]; 3],
+    qz: &[[R; N]; 3],
+    sz: &[R; N],
+    t_max: &[R; N],
+) -> LaneHits<R, N> {
+    let zero = R::ZERO;
     let gamma3 = gamma::<R>(3);
     let gamma5 = gamma::<R>(5);
     let gamma2 = gamma::<R>(2);
@@ -156,6 +172,7 @@ pub fn intersect_lanes<R: Real, const N: usize>(
     for l in 0..N {
         let (e0, e1, e2) = (e[0][l], e[1][l], e[2][l]);
         let det = e0 + e1 + e2;
+        let (sz, t_max) = (sz[l], t_max[l]);
         let z = [qz[0][l] * sz, qz[1][l] * sz, qz[2][l] * sz];
         let t_scaled = e0 * z[0] + e1 * z[1] + e2 * z[2];
         // Only the sign: pbrt's early `t_scaled` against `t_max·det` is left to `t >= t_max`
