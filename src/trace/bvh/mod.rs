@@ -7,7 +7,8 @@
 //!
 //! Two queries, as in pbrt-v4's `Intersect`/`IntersectP`: [`Bvh::closest_hit`] for camera,
 //! mirror and refracted rays, and [`Bvh::any_hit`] for shadow rays, which stops at the first
-//! blocker. Both count the work they do ([`TraversalCounts`]) for `--stats`.
+//! blocker. Both count the work they do ([`TraversalCounts`]) for `--stats`. `packet.rs` answers
+//! both for up to 16 coherent rays at once, with the same answers ray by ray.
 
 mod build;
 mod dispatch;
@@ -422,7 +423,8 @@ impl<R: Real> Bvh<R> {
     /// Visit the leaves the ray reaches, nearest box first, calling `visit(leaf)`, which returns
     /// (stop, the new distance limit). All children's boxes are tested at their parent in one
     /// go, and only the ones the ray enters go on the stack, farthest first, with their entry
-    /// distance: an entry beyond the closest hit so far is skipped when popped.
+    /// distance: an entry beyond the closest hit so far (enlarged by [`cull_limit`]) is skipped
+    /// when popped.
     #[inline(always)]
     fn traverse(
         &self,

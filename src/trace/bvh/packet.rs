@@ -10,7 +10,9 @@
 //! What stays per ray, so each ray's answer is the one it gets alone: its slab test (the
 //! arithmetic of [`super::wide::WideNode::hit`] lane by lane, near and far planes chosen by its
 //! own direction's signs), its distance limit (its closest hit so far), and its leaf tests (the
-//! same [`Bvh::leaf_closest`] and [`Bvh::leaf_blocks`] the single-ray queries call). A child is
+//! same [`Bvh::leaf_closest`] and [`Bvh::leaf_blocks`] the single-ray queries call; at a leaf
+//! that 4 or more of a closest-hit packet's rays reach, each triangle is tested against all the
+//! rays at once instead, with the same per-lane operations). A child is
 //! entered when any active ray enters it, and a ray is active in a subtree only while its entry
 //! distance is within its own limit, as a lone ray would cull. Children are visited nearest
 //! first by the least entry distance of the packet's rays; the visiting order differs from a
