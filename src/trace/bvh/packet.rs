@@ -1,0 +1,413 @@
+//! Packet traversal: up to [`PACKET`] coherent rays (a 4×4 pixel tile's primary rays, or their
+//! shadow rays toward one light) walk the 4-wide BVH together.
+//!
+//! Why: one ray at a time loads every node it visits on its own; neighbouring camera rays visit
+//! almost the same nodes, so on a large mesh (the 1.3M-triangle icosphere's BVH is ~180 MB) the
+//! single-ray traversal waits on memory. A packet loads each node once for all its rays and
+//! tests a child box against the rays lanes last (`[R; PACKET]` rows, one or two vector
+//! registers), so the node loads, the stack traffic and the child ordering are shared.
+//!
+//! What stays per ray, so each ray's answer is the one it gets alone: its slab test (the
+//! arithmetic of [`super::wide::WideNode::hit`] lane by lane, near and far planes chosen by its
+//! own direction's signs), its distance limit (its closest hit so far), and its leaf tests (the
+//! same [`Bvh::leaf_closest`] and [`Bvh::leaf_blocks`] the single-ray queries call; at a leaf
+//! that 4 or more of a closest-hit packet's rays reach, each triangle is tested against all the
+//! rays at once instead, with the same per-lane operations). A child is
+//! entered when any active ray enters it, and a ray is active in a subtree only while its entry
+//! distance is within its own limit, as a lone ray would cull. Children are visited nearest
+//! first by the least entry distance of the packet's rays; the visiting order differs from a
+//! lone ray's, which the closest-hit rule ([`super::Best`]: least t, then least index) makes
+//! irrelevant. Diverging rays simply leave lanes inactive; the renderer uses packets only for
+//! coherent rays (primary rays and the shadow rays of one light), secondary rays stay single.
+//!
+//! `--stats` counts each active ray's work: the box tests of a node (its children, once per
+//! active ray) and the primitives of a leaf (once per active ray), so the counts are per-ray
+//! work as for single rays, though not the same numbers (a packet's rays may visit a node a lone
+//! ray would have culled earlier, or the reverse).
+
+use arrayvec::ArrayVec;
+
+use super::build::MAX_LEAF;
+use super::wide::{EMPTY, LEAF, W, WideNode};
+use super::{Best, Bvh, PrimitiveHit, STACK, TraversalCounts, cull_limit};
+use crate::trace::geom::SurfaceHit;
+use crate::trace::geom::ray::TraceRay;
+use crate::trace::geom::triangle::{LaneHits, TriangleLanes, sheared_lanes};
+use crate::trace::real::{Real, Vector, gamma};
+
+/// Rays per packet: a 4×4 tile; 16 f32 lanes fill one AVX-512 register or two AVX2 ones.
+pub const PACKET: usize = 16;
+
+/// A bit per lane.
+type Mask = u32;
+
+/// The slab-test constants of every ray of a packet, lanes last.
+struct SlabLanes<R: Real> {
+    origin: [[R; PACKET]; 3],
+    inv_dir: [[R; PACKET]; 3],
+    /// Per axis and lane: the direction's reciprocal is negative, so the ray enters through the
+    /// box's maximum on that axis.
+    neg: [[bool; PACKET]; 3],
+    far_scale: R,
+    /// Per lane, the watertight test's axis permutation and shear ([`TraceRay::k`],
+    /// [`TraceRay::shear`]).
+    k: [[u32; PACKET]; 3],
+    shear: [[R; PACKET]; 3],
+}
+
+impl<R: Real> SlabLanes<R> {
+    fn new(rays: &[TraceRay<R>]) -> SlabLanes<R> {
+        let mut s = SlabLanes {
+            origin: [[R::ZERO; PACKET]; 3],
+            inv_dir: [[R::ZERO; PACKET]; 3],
+            neg: [[false; PACKET]; 3],
+            far_scale: R::ONE + R::from_f64(2.0) * gamma::<R>(3),
+            k: [[0; PACKET]; 3],
+            shear: [[R::ZERO; PACKET]; 3],
+        };
+        for (l, ray) in rays.iter().enumerate() {
+            let (o, inv) = (ray.origin.to_array(), ray.inv_dir.to_array());
+            let shear = ray.shear.to_array();
+            for a in 0..3 {
+                s.origin[a][l] = o[a];
+                s.inv_dir[a][l] = inv[a];
+                s.neg[a][l] = inv[a] < R::ZERO;
+                s.k[a][l] = ray.k[a] as u32;
+                s.shear[a][l] = shear[a];
+            }
+        }
+        s
+    }
+
+    /// Triangle `i` of a leaf's pack against every lane's ray, each below its `limit`: the
+    /// watertight test of [`intersect_lanes`](crate::trace::geom::triangle::intersect_lanes)
+    /// with rays in the lanes instead of triangles (the permutation picked per lane), ending in
+    /// the same [`sheared_lanes`], so each lane's answer has the single-ray test's bits.
+    #[inline(always)]
+    fn triangle(
+        &self,
+        pack: &TriangleLanes<R, MAX_LEAF>,
+        i: usize,
+        limit: &[R; PACKET],
+    ) -> LaneHits<R, PACKET> {
+        let mut qx = [[R::ZERO; PACKET]; 3];
+        let mut qy = [[R::ZERO; PACKET]; 3];
+        let mut qz = [[R::ZERO; PACKET]; 3];
+        for v in 0..3 {
+            let c = [pack[v][0][i], pack[v][1][i], pack[v][2][i]];
+            for l in 0..PACKET {
+                let d = [
+                    c[0] - self.origin[0][l],
+                    c[1] - self.origin[1][l],
+                    c[2] - self.origin[2][l],
+                ];
+                let pick = |k: u32| match k {
+                    0 => d[0],
+                    1 => d[1],
+                    _ => d[2],
+                };
+                let (x, y, z) = (pick(self.k[0][l]), pick(self.k[1][l]), pick(self.k[2][l]));
+                qx[v][l] = x + self.shear[0][l] * z;
+                qy[v][l] = y + self.shear[1][l] * z;
+                qz[v][l] = z;
+            }
+        }
+        sheared_lanes(&qx, &qy, &qz, &self.shear[2], limit)
+    }
+
+    /// Per lane, where the ray enters child `c`'s box within `[0, limit]`, or +∞ when it does
+    /// not: [`WideNode::hit`]'s operations for one box and many rays (a lane whose limit is −∞
+    /// never enters).
+    #[inline(always)]
+    fn child_hits(&self, node: &WideNode<R>, c: usize, limit: &[R; PACKET]) -> [R; PACKET] {
+        let mut t_near = [R::ZERO; PACKET];
+        let mut t_far = *limit;
+        for a in 0..3 {
+            let (lo, hi) = (node.bounds[0][a][c], node.bounds[1][a][c]);
+            for l in 0..PACKET {
+                let (near, far) = if self.neg[a][l] { (hi, lo) } else { (lo, hi) };
+                let (o, inv) = (self.origin[a][l], self.inv_dir[a][l]);
+                let n = (near - o) * inv;
+                let f = (far - o) * inv * self.far_scale;
+                t_near[l] = if n > t_near[l] { n } else { t_near[l] };
+                t_far[l] = if f < t_far[l] { f } else { t_far[l] };
+            }
+        }
+        let mut out = [R::INFINITY; PACKET];
+        for l in 0..PACKET {
+            if t_near[l] <= t_far[l] {
+                out[l] = t_near[l];
+            }
+        }
+        out
+    }
+}
+
+/// What a packet traversal does at a leaf.
+trait LeafVisit<R: Real> {
+    /// Test `leaf` for the lanes of `mask`, lowering their limits; whether to stop.
+    fn visit(&mut self, bvh: &Bvh<R>, leaf: usize, mask: Mask, limit: &mut [R; PACKET]) -> bool;
+}
+
+/// The lowest lane of a non-empty `mask`, removed from it.
+#[inline(always)]
+fn pop_lane(mask: &mut Mask) -> usize {
+    let l = mask.trailing_zeros() as usize;
+    *mask &= *mask - 1;
+    l
+}
+
+/// Active lanes from which a leaf's triangles are tested one at a time against all lanes
+/// rather than each lane against the leaf's four: below it most of the 16-lane work is idle.
+const LANES_PER_TRIANGLE: u32 = 4;
+
+/// Closest hits: each lane's [`Best`], its limit following its best distance.
+struct Closest<'a, R: Real> {
+    rays: &'a [TraceRay<R>],
+    lanes: &'a SlabLanes<R>,
+    best: [Best<R>; PACKET],
+}
+
+impl<R: Real> LeafVisit<R> for Closest<'_, R> {
+    #[inline(always)]
+    fn visit(&mut self, bvh: &Bvh<R>, leaf: usize, mask: Mask, limit: &mut [R; PACKET]) -> bool {
+        if mask.count_ones() >= LANES_PER_TRIANGLE {
+            let first = bvh.leaves[leaf].first as usize;
+            for i in 0..usize::from(bvh.leaves[leaf].triangles) {
+                let mut below = [R::NEG_INFINITY; PACKET];
+                for (l, (below, best)) in below.iter_mut().zip(&self.best).enumerate() {
+                    if mask >> l & 1 != 0 {
+                        *below = best.limit();
+                    }
+                }
+                let hits = self.lanes.triangle(&bvh.packs[leaf], i, &below);
+                let mut m = mask;
+                while m != 0 {
+                    let l = pop_lane(&mut m);
+                    let b = [hits.b[0][l], hits.b[1][l], hits.b[2][l]];
+                    self.best[l].offer(first + i, hits.t[l], Some(b));
+                }
+            }
+            let mut m = mask;
+            while m != 0 {
+                let l = pop_lane(&mut m);
+                bvh.leaf_closest_spheres(leaf, &self.rays[l], &mut self.best[l]);
+                limit[l] = cull_limit(self.best[l].t);
+            }
+        } else {
+            let mut m = mask;
+            while m != 0 {
+                let l = pop_lane(&mut m);
+                bvh.leaf_closest(leaf, &self.rays[l], &mut self.best[l]);
+                limit[l] = cull_limit(self.best[l].t);
+            }
+        }
+        false
+    }
+}
+
+/// Shadow answers: a lane is done (its limit −∞, never active again) at its first blocker,
+/// the packet when every lane is.
+struct AnyHit<'a, R: Real> {
+    rays: &'a [TraceRay<R>],
+    t_max: &'a [R],
+    found: [bool; PACKET],
+    open: Mask,
+}
+
+impl<R: Real> LeafVisit<R> for AnyHit<'_, R> {
+    #[inline(always)]
+    fn visit(
+        &mut self,
+        bvh: &Bvh<R>,
+        leaf: usize,
+        mut mask: Mask,
+        limit: &mut [R; PACKET],
+    ) -> bool {
+        while mask != 0 {
+            let l = pop_lane(&mut mask);
+            if bvh.leaf_blocks(leaf, &self.rays[l], self.t_max[l]) {
+                self.found[l] = true;
+                limit[l] = R::NEG_INFINITY;
+                self.open &= !(1 << l);
+            }
+        }
+        self.open == 0
+    }
+}
+
+impl<R: Real> Bvh<R> {
+    /// [`Bvh::closest`] for each of up to [`PACKET`] rays (lane `l` answers `rays[l]`; lanes
+    /// past `rays.len()` are `None`): the same primitive and distance as one ray at a time.
+    pub fn closest_packet(
+        &self,
+        rays: &[TraceRay<R>],
+        t_max: R,
+        counts: &mut TraversalCounts,
+    ) -> [Option<(usize, PrimitiveHit<R>)>; PACKET] {
+        super::dispatch::closest_packet(self, rays, t_max, counts)
+    }
+
+    /// [`Bvh::closest_hit`] for each of up to [`PACKET`] rays: [`Bvh::closest_packet`]
+    /// completed.
+    pub fn closest_hit_packet(
+        &self,
+        rays: &[TraceRay<R>],
+        t_max: R,
+        counts: &mut TraversalCounts,
+    ) -> [Option<SurfaceHit<R>>; PACKET] {
+        let hits = self.closest_packet(rays, t_max, counts);
+        let mut out = [None; PACKET];
+        for (l, (ray, hit)) in rays.iter().zip(hits).enumerate() {
+            out[l] = hit.map(|(index, hit)| self.complete(ray, index, &hit));
+        }
+        out
+    }
+
+    /// [`Bvh::any_hit`] for each of up to [`PACKET`] rays, ray `l` limited to `t_max[l]`.
+    pub fn any_hit_packet(
+        &self,
+        rays: &[TraceRay<R>],
+        t_max: &[R],
+        counts: &mut TraversalCounts,
+    ) -> [bool; PACKET] {
+        super::dispatch::any_hit_packet(self, rays, t_max, counts)
+    }
+
+    /// [`Bvh::closest_packet`] as written, inlined into each compilation `dispatch.rs` chooses
+    /// from.
+    #[inline(always)]
+    pub(super) fn closest_packet_portable(
+        &self,
+        rays: &[TraceRay<R>],
+        t_max: R,
+        counts: &mut TraversalCounts,
+    ) -> [Option<(usize, PrimitiveHit<R>)>; PACKET] {
+        let lanes = SlabLanes::new(rays);
+        let mut visit = Closest {
+            rays,
+            lanes: &lanes,
+            best: [Best::new(t_max); PACKET],
+        };
+        self.traverse_packet(
+            rays,
+            &lanes,
+            [cull_limit(t_max); PACKET],
+            counts,
+            &mut visit,
+        );
+        visit.best.map(|b| b.hit())
+    }
+
+    /// [`Bvh::any_hit_packet`] as written, inlined into each compilation `dispatch.rs` chooses
+    /// from.
+    #[inline(always)]
+    pub(super) fn any_hit_packet_portable(
+        &self,
+        rays: &[TraceRay<R>],
+        t_max: &[R],
+        counts: &mut TraversalCounts,
+    ) -> [bool; PACKET] {
+        assert_eq!(rays.len(), t_max.len(), "one limit per ray");
+        let mut limit = [R::NEG_INFINITY; PACKET];
+        for (limit, &t) in limit.iter_mut().zip(t_max) {
+            *limit = cull_limit(t);
+        }
+        let mut visit = AnyHit {
+            rays,
+            t_max,
+            found: [false; PACKET],
+            open: (1 << rays.len()) - 1,
+        };
+        self.traverse_packet(rays, &SlabLanes::new(rays), limit, counts, &mut visit);
+        visit.found
+    }
+
+    /// Visit the leaves the packet's rays reach with `visit` (a trait rather than a closure, so
+    /// the leaf tests are inlined into the traversal's dispatched compilation), which may lower
+    /// the lanes' limits and says when to stop. A child is pushed when any
+    /// lane enters it within its limit, with every lane's entry distance; when popped, the lanes
+    /// still active are those whose entry is within their (possibly lowered) limit.
+    #[inline(always)]
+    fn traverse_packet(
+        &self,
+        rays: &[TraceRay<R>],
+        slab: &SlabLanes<R>,
+        mut limit: [R; PACKET],
+        counts: &mut TraversalCounts,
+        visit: &mut impl LeafVisit<R>,
+    ) {
+        assert!(rays.len() <= PACKET, "at most {PACKET} rays per packet");
+        if self.nodes.is_empty() || rays.is_empty() {
+            return;
+        }
+        for l in &mut limit[rays.len()..] {
+            *l = R::NEG_INFINITY;
+        }
+        let mut stack = ArrayVec::<(u32, [R; PACKET]), STACK>::new();
+        let mut current = 0usize;
+        let mut mask: Mask = (1 << rays.len()) - 1;
+        loop {
+            let node = &self.nodes[current];
+            counts.node_tests += node.children() * u64::from(mask.count_ones());
+            let mut lane_limit = [R::NEG_INFINITY; PACKET];
+            for l in 0..PACKET {
+                if mask >> l & 1 != 0 {
+                    lane_limit[l] = limit[l];
+                }
+            }
+            // The entered children, sorted by the packet's least entry distance, farthest first.
+            let mut entered = [(0u32, R::ZERO, [R::ZERO; PACKET]); W];
+            let mut n = 0;
+            for (c, &child) in node.child.iter().enumerate() {
+                if child == EMPTY {
+                    continue;
+                }
+                let t = slab.child_hits(node, c, &lane_limit);
+                let key = t
+                    .iter()
+                    .fold(R::INFINITY, |m, &t| if t < m { t } else { m });
+                if key < R::INFINITY {
+                    let mut j = n;
+                    while j > 0 && entered[j - 1].1 < key {
+                        entered[j] = entered[j - 1];
+                        j -= 1;
+                    }
+                    entered[j] = (child, key, t);
+                    n += 1;
+                }
+            }
+            // Cannot overflow: STACK bounds what the tree's depth lets pile up.
+            stack.extend(entered[..n].iter().map(|&(child, _, t)| (child, t)));
+            loop {
+                let Some((code, t_enter)) = stack.pop() else {
+                    return;
+                };
+                let mut active: Mask = 0;
+                for l in 0..PACKET {
+                    let on = t_enter[l] < R::INFINITY && t_enter[l] <= limit[l];
+                    active |= Mask::from(on) << l;
+                }
+                if active == 0 {
+                    continue;
+                }
+                if code & LEAF == 0 {
+                    current = code as usize;
+                    mask = active;
+                    break;
+                }
+                let leaf = (code & !LEAF) as usize;
+                let lf = &self.leaves[leaf];
+                counts.primitive_tests += (u64::from(lf.triangles) + u64::from(lf.spheres))
+                    * u64::from(active.count_ones());
+                if visit.visit(self, leaf, active, &mut limit) {
+                    return;
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+#[path = "packet_tests.rs"]
+mod tests;
