@@ -107,6 +107,10 @@ pub(super) fn horizontal<const C: usize, const R: usize>(
     }
 }
 
+/// How far ahead of the bytes it decodes [`decode_avx512`] prefetches.
+#[cfg(target_arch = "x86_64")]
+const PREFETCH: usize = 2048;
+
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx512bw,avx512vbmi")]
 unsafe fn decode_avx512(table: &DecodeTable, src: &[u8], out: &mut [i16]) {
@@ -122,6 +126,10 @@ unsafe fn decode_avx512(table: &DecodeTable, src: &[u8], out: &mut [i16]) {
         let n = src.len();
         let mut x = 0;
         while x + 64 <= n {
+            // The source comes from memory, and the hardware prefetcher restarts at every 4 KiB
+            // page: ask for the bytes `PREFETCH` ahead (past the row's end, the next row's, which
+            // is decoded next). A hint, which never faults: the address is only computed.
+            _mm_prefetch::<_MM_HINT_T0>(src.as_ptr().wrapping_add(x + PREFETCH).cast());
             let v = _mm512_loadu_si512(src.as_ptr().add(x).cast());
             let top = _mm512_movepi8_mask(v);
             let pick = |t: &[__m512i; 4]| {
