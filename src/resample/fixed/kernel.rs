@@ -163,7 +163,9 @@ impl<'r, T: Tap> Vertical<'r, T> {
 /// one 512-bit register of 32 samples, permuted so that each 32-bit lane holds the two taps of
 /// one channel. For RGB a lane quadruple is (R, G, B, unused) of one tap pair, four pairs (8
 /// taps) per group; for grey, 16 pairs (32 taps). `groups[o]` holds output `o`'s weight
-/// registers in that order, zero where a lane is unused or past the last tap.
+/// registers in that order, zero where a lane is unused or past the last tap. The vector form
+/// runs four outputs of up to four rows at once ([`Horizontal::filter_rows`]): one output's
+/// groups form a single chain of dependent multiply-adds, sixteen of them overlap.
 #[derive(Debug)]
 pub(crate) struct Horizontal<const C: usize> {
     axis: FixedAxis,
