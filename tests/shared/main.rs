@@ -10,6 +10,9 @@ mod trace;
 
 use std::path::PathBuf;
 
+use toolkit::trace::parse::{self, Options};
+use toolkit::trace::scene::{FilmSize, Scene};
+
 /// The shared folder, or `None` (with a note) when it is absent and not required.
 pub fn shared_dir() -> Option<PathBuf> {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared");
@@ -27,4 +30,32 @@ pub fn shared_dir() -> Option<PathBuf> {
         dir.display()
     );
     None
+}
+
+/// Every official scene of both syntaxes in `shared` (sorted by path), parsed and shrunk to a
+/// quarter of its size (at least 16 pixels high) to keep the runs short; the full-size renders
+/// are timed in `benches/trace.rs`. Asserts that the corpus holds at least 40.
+pub fn official_scenes(shared: &std::path::Path) -> Vec<(PathBuf, Scene)> {
+    let mut scenes = Vec::new();
+    for dir in ["guy2017", "guy-colon"] {
+        let mut files: Vec<_> = std::fs::read_dir(shared.join("scenes").join(dir))
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.is_file())
+            .collect();
+        files.sort();
+        for path in files {
+            let mut scene = parse::read_scene(&path, Options::default())
+                .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+                .scene;
+            let FilmSize { width, height } = scene.film;
+            scene.film = FilmSize {
+                width: (width / 4).max(16),
+                height: (height / 4).max(16),
+            };
+            scenes.push((path, scene));
+        }
+    }
+    assert!(scenes.len() >= 40, "only {} scenes found", scenes.len());
+    scenes
 }

@@ -9,7 +9,7 @@ use toolkit::trace::real::Precision;
 use toolkit::trace::render::{RenderOptions, render};
 use toolkit::trace::scene::FilmSize;
 
-use crate::shared_dir;
+use crate::{official_scenes, shared_dir};
 
 /// (fraction within ±2 in all channels, fraction exact) of our render of `scene` against `png`.
 fn match_reference(scene: &Path, png: &Path, precision: Precision) -> (f64, f64) {
@@ -79,35 +79,14 @@ fn reference_renders_are_reproduced() {
 #[test]
 fn every_official_scene_renders() {
     let Some(shared) = shared_dir() else { return };
-    let mut count = 0;
-    for dir in ["guy2017", "guy-colon"] {
-        let mut files: Vec<_> = std::fs::read_dir(shared.join("scenes").join(dir))
-            .unwrap()
-            .map(|e| e.unwrap().path())
-            .filter(|p| p.is_file())
-            .collect();
-        files.sort();
-        for path in files {
-            let mut scene = parse::read_scene(&path, Options::default())
-                .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
-                .scene;
-            // Every scene at a quarter of its size (at least 16 pixels high), to keep the run
-            // short; the full-size renders are timed in `benches/trace.rs`.
-            let FilmSize { width, height } = scene.film;
-            scene.film = FilmSize {
-                width: (width / 4).max(16),
-                height: (height / 4).max(16),
-            };
-            let r = render(&scene, &RenderOptions::default())
-                .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-            assert_eq!(
-                r.counts.primary,
-                scene.film.width as u64 * scene.film.height as u64
-            );
-            count += 1;
-        }
+    for (path, scene) in official_scenes(&shared) {
+        let r = render(&scene, &RenderOptions::default())
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        assert_eq!(
+            r.counts.primary,
+            scene.film.width as u64 * scene.film.height as u64
+        );
     }
-    assert!(count >= 40, "only {count} scenes found");
 }
 
 /// Speckles of a render against a 3×3-supersampled render of the same scene: pixels more than
