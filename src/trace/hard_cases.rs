@@ -49,8 +49,16 @@ fn unit(rng: &mut StdRng) -> DVec3 {
 }
 
 fn mesh_bvh<R: Real>(mesh: &Mesh, center: DVec3, radius: f64) -> Bvh<R> {
-    let prims = mesh
-        .faces
+    Bvh::from_primitives(mesh_primitives(mesh, center, radius))
+}
+
+/// The triangles of `mesh` scaled by `radius` about `center`.
+pub(super) fn mesh_primitives<R: Real>(
+    mesh: &Mesh,
+    center: DVec3,
+    radius: f64,
+) -> Vec<Primitive<R>> {
+    mesh.faces
         .iter()
         .map(|f| {
             Primitive::Triangle(TriangleGeom {
@@ -59,8 +67,7 @@ fn mesh_bvh<R: Real>(mesh: &Mesh, center: DVec3, radius: f64) -> Bvh<R> {
                 material: 0,
             })
         })
-        .collect();
-    Bvh::from_primitives(prims)
+        .collect()
 }
 
 /// Rays from random points inside the icosphere (5120 triangles, off the origin): how many did

@@ -42,17 +42,7 @@ fn soup<R: Real>(seed: &mut u64, n: usize) -> Vec<Primitive<R>> {
 /// The icosphere of `n` subdivisions, radius `r` at `c`, as triangles.
 fn sphere_mesh<R: Real>(n: u32, c: DVec3, r: f64) -> (Mesh, Vec<Primitive<R>>) {
     let mesh = Mesh::icosphere(n);
-    let prims = mesh
-        .faces
-        .iter()
-        .map(|f| {
-            Primitive::Triangle(TriangleGeom {
-                p: f.map(|i| R::V::from_dvec3(c + mesh.vertices[i as usize] * r)),
-                n: None,
-                material: 0,
-            })
-        })
-        .collect();
+    let prims = crate::trace::hard_cases::mesh_primitives(&mesh, c, r);
     (mesh, prims)
 }
 
