@@ -23,6 +23,7 @@
 use std::sync::atomic::{AtomicU32, AtomicUsize, Ordering};
 
 use super::TRANSPARENT;
+use super::avx512;
 use super::matrix::{Matrix, parse_matrix};
 use super::nearest::NearestSearch;
 use super::space::Working;
@@ -194,12 +195,56 @@ pub(crate) fn diffuse(
     strength: f32,
     out: &mut [u16],
 ) {
+    if !serpentine && diffuse_in_lanes(work, search, kernel, strength, out) {
+        return;
+    }
     let threads = if serpentine || work.width * work.height < PARALLEL_PIXELS {
         1
     } else {
         rayon::current_num_threads().clamp(1, work.height.max(1))
     };
     diffuse_on(work, search, kernel, serpentine, strength, threads, out);
+}
+
+/// [`diffuse`] by the vector form ([`super::avx512`]: sixteen rows at a time, the same
+/// indices), when the CPU, the kernel, the palette, the spaces and the image allow it; whether
+/// it did.
+fn diffuse_in_lanes(
+    work: &Working,
+    search: &NearestSearch,
+    kernel: &Kernel,
+    strength: f32,
+    out: &mut [u16],
+) -> bool {
+    let fits = kernel.taps().iter().all(|t| t.dx.abs() <= 1 && t.dy <= 1);
+    let pixels = work.width * work.height;
+    if !fits || work.opaque.is_some() || !(2..i32::MAX as usize / 4).contains(&pixels) {
+        return false;
+    }
+    if !avx512::available() {
+        return false;
+    }
+    let Some(tables) = search.lane_tables() else {
+        return false;
+    };
+    let window = Window::<3, 2>::weights(kernel, strength);
+    let taps = avx512::Taps {
+        ahead: window.weights[0][2],
+        below: window.weights[1],
+    };
+    let payback = payback_limits(search.colors());
+    avx512::diffuse(
+        &tables,
+        work.pixels(),
+        work.width,
+        work.height,
+        taps,
+        &payback,
+        DAMPING,
+        OVERSHOOT,
+        out,
+    );
+    true
 }
 
 /// [`diffuse`] on exactly `threads` threads (1: the calling thread), through the smallest
@@ -578,6 +623,122 @@ mod tests {
             diffuse_on(&work, &search, &kernel, false, 0.8, 2, &mut out);
             assert!(out == plain(&work, &search, &kernel, 0.8), "{name}");
         }
+    }
+
+    #[test]
+    fn the_lanes_give_the_scalar_loops_indices() {
+        if !avx512::available() {
+            eprintln!("no AVX-512 on this CPU: the vector form is not used, nothing to compare");
+            return;
+        }
+        let mut rng = StdRng::seed_from_u64(11);
+        let spaces = [
+            Space::default(),
+            Space {
+                colorspace: Colorspace::Linear,
+                distance: crate::dither::space::Distance::Linear,
+            },
+            Space {
+                colorspace: Colorspace::Srgb,
+                distance: crate::dither::space::Distance::Rgb,
+            },
+        ];
+        let kernels = [
+            ErrorDiffusion::FloydSteinberg,
+            ErrorDiffusion::FalseFloydSteinberg,
+            ErrorDiffusion::SierraLite,
+        ];
+        let mut compared = 0;
+        for (n, (width, height)) in [(157, 37), (5, 70), (33, 16), (1, 40), (40, 1), (64, 33)]
+            .into_iter()
+            .enumerate()
+        {
+            // Gradients (long runs through the same cells) with noise (every kind of cell).
+            let rgb = image::RgbImage::from_fn(width, height, |x, y| {
+                let noise: [u8; 3] = rng.random();
+                image::Rgb([
+                    ((x * 255 / width) as u8).wrapping_add(noise[0] % 24),
+                    ((y * 255 / height) as u8).wrapping_add(noise[1] % 24),
+                    noise[2],
+                ])
+            });
+            let img = match n % 3 {
+                0 => image::DynamicImage::from(rgb),
+                1 => image::DynamicImage::from(image::DynamicImage::from(rgb).to_rgba8()),
+                _ => image::DynamicImage::from(image::DynamicImage::from(rgb).to_rgb16()),
+            };
+            for space in spaces {
+                let work = Working::load(&img, space.colorspace, 1);
+                for colours in [2, 9, 16, 32] {
+                    let palette =
+                        Palette::new("random", (0..colours).map(|_| rng.random()).collect())
+                            .unwrap();
+                    let search = NearestSearch::new(&palette, space);
+                    for kernel in kernels {
+                        for strength in [1.0, 0.7] {
+                            let kernel = kernel.kernel();
+                            let mut lanes = vec![0u16; width as usize * height as usize];
+                            assert!(diffuse_in_lanes(
+                                &work, &search, &kernel, strength, &mut lanes
+                            ));
+                            let mut serial = vec![0u16; lanes.len()];
+                            diffuse_on(&work, &search, &kernel, false, strength, 1, &mut serial);
+                            assert!(
+                                lanes == serial,
+                                "{width}x{height} {space:?} {colours} colours {kernel:?} {strength}"
+                            );
+                            compared += 1;
+                        }
+                    }
+                }
+            }
+        }
+        assert_eq!(compared, 6 * 3 * 4 * 3 * 2);
+    }
+
+    #[test]
+    fn the_lanes_leave_what_they_cannot_do_to_the_scalar_loop() {
+        let search = |n: usize, space| {
+            let colors = (0..n).map(|i| [i as u8, (i * 7) as u8, 3]).collect();
+            NearestSearch::new(&Palette::new("p", colors).unwrap(), space)
+        };
+        let srgb_oklab = Space {
+            colorspace: Colorspace::Srgb,
+            distance: crate::dither::space::Distance::Oklab,
+        };
+        assert!(search(32, Space::default()).lane_tables().is_some());
+        assert!(search(33, Space::default()).lane_tables().is_none());
+        assert!(search(8, srgb_oklab).lane_tables().is_none());
+        let img = image::DynamicImage::from(image::RgbaImage::from_pixel(
+            8,
+            8,
+            image::Rgba([9, 9, 9, 0]),
+        ));
+        let work = Working::load(&img, Colorspace::Linear, 1);
+        let mut out = vec![0; 64];
+        let fs = ErrorDiffusion::FloydSteinberg.kernel();
+        // Transparency, and kernels that reach further.
+        assert!(!diffuse_in_lanes(
+            &work,
+            &search(4, Space::default()),
+            &fs,
+            1.0,
+            &mut out
+        ));
+        let opaque = image::DynamicImage::from(image::RgbImage::new(8, 8));
+        let work = Working::load(&opaque, Colorspace::Linear, 1);
+        let jjn = ErrorDiffusion::JarvisJudiceNinke.kernel();
+        assert!(!diffuse_in_lanes(
+            &work,
+            &search(4, Space::default()),
+            &jjn,
+            1.0,
+            &mut out
+        ));
+        assert_eq!(
+            diffuse_in_lanes(&work, &search(4, Space::default()), &fs, 1.0, &mut out),
+            avx512::available()
+        );
     }
 
     #[test]

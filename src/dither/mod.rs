@@ -12,6 +12,7 @@
 //! Pixels whose alpha is below the threshold become one transparent palette entry (index 0);
 //! they take no part in error diffusion.
 
+mod avx512;
 pub mod bluenoise;
 pub mod builtin;
 pub mod diffusion;

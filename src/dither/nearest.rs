@@ -395,6 +395,73 @@ impl NearestSearch {
     }
 }
 
+/// Most palette colours the vector forms of the search handle: one bit each in a cell's
+/// candidate mask, and a colour table of two 16-lane registers.
+pub(crate) const LANE_COLORS: usize = 32;
+
+/// The grid as the vector forms of error diffusion read it ([`super::avx512`]): every cell a
+/// bit mask of its candidates (one bit for a cell with one), so a lane needs one gather and no
+/// branch to know whether it must rank, and the colours per channel in 32-entry arrays that
+/// two registers hold.
+#[derive(Debug, Clone)]
+pub(crate) struct LaneTables {
+    /// Per step of `1/AXIS_STEPS`, the cell it lies in (as [`Axis`]'s table, widened).
+    pub axis: Vec<u32>,
+    /// `log2` of the cells per axis.
+    pub shift: u32,
+    /// Per cell, bit `i` set when colour `i` is a candidate.
+    pub masks: Vec<u32>,
+    /// The palette in the distance space, per channel (unused entries 0).
+    pub points: [[f32; LANE_COLORS]; 3],
+    /// The palette in the working space, per channel (unused entries 0).
+    pub colors: [[f32; LANE_COLORS]; 3],
+    /// Colours in the palette.
+    pub len: usize,
+    /// Whether the distance space is Oklab of linear light (else it is the working space
+    /// itself).
+    pub oklab: bool,
+}
+
+impl NearestSearch {
+    /// The tables of the vector forms, for palettes of at most [`LANE_COLORS`] colours in the
+    /// spaces whose map to the distance space they compute (the default Oklab of linear light,
+    /// and the two identities); `None` otherwise.
+    pub(crate) fn lane_tables(&self) -> Option<LaneTables> {
+        let oklab = match (self.space.colorspace, self.space.distance) {
+            (Colorspace::Linear, Distance::Oklab) => true,
+            (Colorspace::Linear, Distance::Linear) | (Colorspace::Srgb, Distance::Rgb) => false,
+            _ => return None,
+        };
+        if self.points.len() > LANE_COLORS || !self.grid.is_power_of_two() {
+            return None;
+        }
+        let masks = (0..self.grid.pow(3))
+            .map(|i| match self.cells.get(i) {
+                Entry::One(c) => 1 << c,
+                Entry::Several(at) => self.list(at).0.iter().fold(0, |m, &c| m | 1 << c),
+            })
+            .collect();
+        let soa = |of: &[[f32; 3]]| {
+            let mut t = [[0.0; LANE_COLORS]; 3];
+            for (i, p) in of.iter().enumerate() {
+                for c in 0..3 {
+                    t[c][i] = p[c];
+                }
+            }
+            t
+        };
+        Some(LaneTables {
+            axis: self.axis.cell.iter().map(|&c| c as u32).collect(),
+            shift: self.grid.trailing_zeros(),
+            masks,
+            points: soa(&self.points),
+            colors: soa(&self.colors),
+            len: self.points.len(),
+            oklab,
+        })
+    }
+}
+
 /// The index of the point of `ids` nearest to `q`, the first in `ids` on ties (so the lowest,
 /// for ascending `ids`).
 fn closest(q: [f32; 3], points: &[[f32; 3]], ids: impl IntoIterator<Item = u16>) -> u16 {

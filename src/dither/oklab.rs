@@ -11,7 +11,7 @@
 
 /// The bit-pattern guess of `x^(-1/3)`: subtracting a third of the bits divides the exponent
 /// by −3; the constant (found by search over [1, 8)) puts every guess within 3.5 %.
-const INVERSE_CBRT_GUESS: u32 = 0x54a2_3280;
+pub(crate) const INVERSE_CBRT_GUESS: u32 = 0x54a2_3280;
 
 /// Cube roots of four non-negative lanes (within 4·10⁻⁷ relative of the exact root; 0 for 0).
 ///
@@ -39,14 +39,14 @@ pub fn cbrt(v: f32) -> f32 {
 
 /// Linear sRGB to cone responses (Björn Ottosson's first matrix, as `palette`). Every entry is
 /// positive, so over a box of colours each response is smallest at the box's low corner.
-const TO_LMS: [[f32; 3]; 3] = [
+pub(crate) const TO_LMS: [[f32; 3]; 3] = [
     [0.412_221_46, 0.536_332_55, 0.051_445_995],
     [0.211_903_5, 0.680_699_5, 0.107_396_96],
     [0.088_302_46, 0.281_718_85, 0.629_978_7],
 ];
 
 /// Cube-rooted cone responses to Oklab (the second matrix).
-const TO_LAB: [[f32; 3]; 3] = [
+pub(crate) const TO_LAB: [[f32; 3]; 3] = [
     [0.210_454_26, 0.793_617_8, -0.004_072_047],
     [1.977_998_5, -2.428_592_2, 0.450_593_7],
     [0.025_904_037, 0.782_771_77, -0.808_675_77],

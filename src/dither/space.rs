@@ -109,7 +109,7 @@ static STORED_LEVELS: [f32; 256] = {
 
 /// Where a [`Working`] image's colours come from.
 #[derive(Debug, Clone)]
-enum Pixels<'a> {
+pub(crate) enum Pixels<'a> {
     /// The 8-bit image's own bytes, `step` per pixel (3 or 4), read through a table of the 256
     /// levels' working-space values: converting a 4096² image up front wrote 200 MB and cost
     /// more than diffusing it.
@@ -211,6 +211,11 @@ impl Working<'_> {
             }
             Pixels::Converted(pixels) => pixels[i],
         }
+    }
+
+    /// The pixels as stored, for the vector forms that gather them ([`super::avx512`]).
+    pub(crate) fn pixels(&self) -> &Pixels<'_> {
+        &self.pixels
     }
 
     /// Whether pixel `i` is dithered.

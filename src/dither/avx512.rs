@@ -1,0 +1,399 @@
+//! Error diffusion sixteen rows at a time, with AVX-512 intrinsics: the vector form of
+//! [`super::diffusion`]'s loop for kernels that reach one column either side and one row down
+//! (Floyd–Steinberg, its 3-tap form, Sierra Lite), palettes of up to
+//! [`LANE_COLORS`] colours and no transparency.
+//!
+//! Why: one row of error diffusion is a chain in which each pixel's colour choice waits for
+//! the previous pixel's error, and a nearest-colour query is a few dependent table reads and,
+//! in a cell with several candidates, an Oklab conversion; a thread doing one row at a time
+//! spends most of its time waiting (BENCHMARKS.md). But row `y + 1` can work on pixel `x` as
+//! soon as row `y` is past `x + 1`, so a band of 16 rows, each two columns behind the one
+//! above, forms 16 independent chains: lane `k` diffuses row `y0 + k` at column `t − 2k` at
+//! step `t`. The error a lane hands down reaches the lane below through a one-lane rotation
+//! of the registers (a systolic array), and the band's last row hands its error to the next
+//! band through a row buffer. Each lane runs the scalar loop's arithmetic in the same order
+//! (the row above's three taps in scan order, then the pixel to the left, then the pixel's
+//! own colour; the exact Oklab conversion of [`super::oklab::from_linear`]; ties to the lowest
+//! index), so the indices are the scalar loop's, bit for bit (tested).
+//!
+//! Safety rests on two things, local to each function: [`diffuse`] runs the
+//! `#[target_feature]` body only after [`available`] saw the features, and every gather's
+//! indices are clamped or masked into their table (asserted lengths), every store bounded by
+//! an asserted slice length.
+
+#![allow(unsafe_code)]
+
+#[cfg(target_arch = "x86_64")]
+use std::arch::x86_64::*;
+
+use super::nearest::{LANE_COLORS, LaneTables};
+use super::oklab::{INVERSE_CBRT_GUESS, TO_LAB, TO_LMS};
+use super::space::Pixels;
+
+/// Rows diffused together: the lanes of one register.
+pub(crate) const LANES: usize = 16;
+/// Columns each lane trails the one above it: row `y + 1` needs row `y`'s error up to `x + 1`.
+const LAG: usize = 2;
+
+/// Whether the CPU has what this form uses.
+pub(crate) fn available() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        is_x86_feature_detected!("avx512f") && is_x86_feature_detected!("avx512cd")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    false
+}
+
+/// A kernel that reaches one column either side and one row down: the weights (scaled by the
+/// strength) of the pixel to the right and of the three below it, left to right.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Taps {
+    /// To the next pixel of the row.
+    pub ahead: f32,
+    /// To the pixels below-left, below and below-right.
+    pub below: [f32; 3],
+}
+
+/// What the band loop reads besides the pixels.
+struct Band<'a> {
+    tables: &'a LaneTables,
+    taps: Taps,
+    /// Per colour, the squared error beyond which it is damped (padded with infinity).
+    payback: [f32; LANE_COLORS],
+    damping: f32,
+    overshoot: f32,
+    width: usize,
+    height: usize,
+}
+
+/// Diffuse every row of the image whose pixels are `pixels` (`width × height`, all opaque)
+/// into `out`: the same indices as [`super::diffusion`]'s loop with these taps. `payback` and
+/// `damping` are that loop's limits on large errors, `overshoot` its clamp.
+///
+/// Panics unless [`available`], or if the image is too large for 32-bit gather offsets.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn diffuse(
+    tables: &LaneTables,
+    pixels: &Pixels,
+    width: usize,
+    height: usize,
+    taps: Taps,
+    payback: &[f32],
+    damping: f32,
+    overshoot: f32,
+    out: &mut [u16],
+) {
+    assert!(available() && out.len() == width * height && payback.len() == tables.len);
+    assert!(width * height * 4 < i32::MAX as usize && width * height >= 2);
+    assert!(tables.axis.len() == 1 << AXIS_BITS && tables.masks.len() == 1 << (3 * tables.shift));
+    match pixels {
+        Pixels::Levels { raw, step, .. } => assert!(raw.len() == width * height * step),
+        Pixels::Converted(p) => assert!(p.len() == width * height),
+    }
+    let mut limits = [f32::INFINITY; LANE_COLORS];
+    limits[..payback.len()].copy_from_slice(payback);
+    let band = Band {
+        tables,
+        taps,
+        payback: limits,
+        damping,
+        overshoot,
+        width,
+        height,
+    };
+    let steps = width + LAG * (LANES - 1);
+    let mut skew = vec![0u8; steps * LANES];
+    let mut above = [vec![0.0f32; width], vec![0.0; width], vec![0.0; width]];
+    let mut handed = above.clone();
+    for (b, rows) in out.chunks_mut(width * LANES).enumerate() {
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: the features were checked; the lengths the gathers rely on are asserted
+        // above and in `band_avx512`.
+        unsafe {
+            band_avx512(&band, pixels, b * LANES, &above, &mut handed, &mut skew)
+        };
+        for (k, row) in rows.chunks_mut(width).enumerate() {
+            for (x, o) in row.iter_mut().enumerate() {
+                *o = skew[(x + LAG * k) * LANES + k] as u16;
+            }
+        }
+        std::mem::swap(&mut above, &mut handed);
+    }
+}
+
+/// Entries of the axis table (as in [`super::nearest`]).
+const AXIS_BITS: u32 = 12;
+
+/// Rows `y0 .. y0 + 16` of the image: `above` holds the error row `y0 − 1` handed down (zero
+/// for the first band), `handed` receives row `y0 + 15`'s, and `skew[t·16 + k]` the index of
+/// lane `k` at step `t`.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512cd")]
+fn band_avx512(
+    band: &Band,
+    pixels: &Pixels,
+    y0: usize,
+    above: &[Vec<f32>; 3],
+    handed: &mut [Vec<f32>; 3],
+    skew: &mut [u8],
+) {
+    let (width, t) = (band.width, band.tables);
+    let steps = width + LAG * (LANES - 1);
+    assert!(skew.len() == steps * LANES);
+    assert!(above.iter().chain(handed.iter()).all(|r| r.len() == width));
+    let lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+    // Lanes whose row is in the image.
+    let rows = (band.height - y0).min(LANES);
+    let in_image: __mmask16 = if rows == LANES { !0 } else { (1 << rows) - 1 };
+    // Per lane, the pixel number of its step 0 (its column there is −2k).
+    let start = _mm512_sub_epi32(
+        _mm512_mullo_epi32(
+            _mm512_add_epi32(_mm512_set1_epi32(y0 as i32), lane),
+            _mm512_set1_epi32(width as i32),
+        ),
+        _mm512_slli_epi32::<1>(lane),
+    );
+    let lag = _mm512_slli_epi32::<1>(lane);
+    let zero = _mm512_setzero_ps();
+    let izero = _mm512_setzero_si512();
+    let w = t.colors.map(|c| halves(&c));
+    let pay = halves(&band.payback);
+    let [ahead, b_left, b_mid, b_right] = [
+        band.taps.ahead,
+        band.taps.below[0],
+        band.taps.below[1],
+        band.taps.below[2],
+    ]
+    .map(|v| _mm512_set1_ps(v));
+    let (low, high) = (
+        _mm512_set1_ps(-band.overshoot),
+        _mm512_set1_ps(1.0 + band.overshoot),
+    );
+    let (one, top) = (_mm512_set1_ps(1.0), _mm512_set1_ps(1.0 - 1e-7));
+    let damping = _mm512_set1_ps(band.damping);
+    let cells = _mm512_set1_epi32(((1u32 << (3 * t.shift)) - 1) as i32);
+    let shift = _mm_cvtsi32_si128(t.shift as i32);
+    let shift2 = _mm_cvtsi32_si128(2 * t.shift as i32);
+    // The error handed down, by the step it was made at: `s1` the last step's, shifted down one
+    // lane (lane 0 takes the row above the band), then the two before.
+    let above_at = |x: usize| -> [f32; 3] {
+        if x < width {
+            [above[0][x], above[1][x], above[2][x]]
+        } else {
+            [0.0; 3]
+        }
+    };
+    let first = above_at(0);
+    let mut s1 = first.map(|v| _mm512_mask_mov_ps(zero, 1, _mm512_set1_ps(v)));
+    let mut s2 = [zero; 3];
+    let mut s3;
+    let mut last = [zero; 3];
+    for step in 0..steps {
+        let x = _mm512_sub_epi32(_mm512_set1_epi32(step as i32), lag);
+        let active = _mm512_mask_cmplt_epu32_mask(in_image, x, _mm512_set1_epi32(width as i32));
+        let pixel = _mm512_add_epi32(start, _mm512_set1_epi32(step as i32));
+        let p = load(pixels, active, pixel);
+        // The row above's three taps for this lane's column, in scan order, then the left
+        // pixel's: the scalar loop's order of additions.
+        let next = above_at(step + 1);
+        s3 = s2;
+        s2 = s1;
+        s1 = [0, 1, 2].map(|c| {
+            _mm512_castsi512_ps(_mm512_alignr_epi32::<15>(
+                _mm512_castps_si512(last[c]),
+                _mm512_castps_si512(_mm512_set1_ps(next[c])),
+            ))
+        });
+        let v = [0, 1, 2].map(|c| {
+            let from_above = _mm512_add_ps(
+                _mm512_add_ps(_mm512_mul_ps(s3[c], b_right), _mm512_mul_ps(s2[c], b_mid)),
+                _mm512_mul_ps(s1[c], b_left),
+            );
+            let e = _mm512_add_ps(from_above, _mm512_mul_ps(last[c], ahead));
+            _mm512_min_ps(_mm512_max_ps(_mm512_add_ps(p[c], e), low), high)
+        });
+        // The nearest colour: the cell's candidate mask, then, if any lane has several
+        // candidates, the exact ranking.
+        let q = v.map(|c| _mm512_min_ps(_mm512_max_ps(c, zero), one));
+        let at = q.map(|c| {
+            let bits = _mm512_castps_si512(_mm512_add_ps(one, _mm512_min_ps(c, top)));
+            let i = _mm512_and_si512(
+                _mm512_srli_epi32::<{ 23 - AXIS_BITS }>(bits),
+                _mm512_set1_epi32((1 << AXIS_BITS) - 1),
+            );
+            // SAFETY: `i` is masked to the table's asserted length.
+            unsafe { _mm512_i32gather_epi32::<4>(i, t.axis.as_ptr().cast()) }
+        });
+        let cell = _mm512_and_si512(
+            _mm512_or_si512(
+                _mm512_or_si512(
+                    _mm512_sll_epi32(at[0], shift2),
+                    _mm512_sll_epi32(at[1], shift),
+                ),
+                at[2],
+            ),
+            cells,
+        );
+        // SAFETY: `cell` is masked to the table's asserted length; inactive lanes read nothing
+        // and get colour 0's bit.
+        let mask = unsafe {
+            _mm512_mask_i32gather_epi32::<4>(
+                _mm512_set1_epi32(1),
+                active,
+                cell,
+                t.masks.as_ptr().cast(),
+            )
+        };
+        let several = _mm512_test_epi32_mask(mask, _mm512_sub_epi32(mask, _mm512_set1_epi32(1)));
+        let mut index = _mm512_sub_epi32(_mm512_set1_epi32(31), _mm512_lzcnt_epi32(mask));
+        if several != 0 {
+            let d = if t.oklab { oklab(q) } else { q };
+            let mut union = _mm512_mask_reduce_or_epi32(several, mask) as u32;
+            let mut best = _mm512_set1_ps(f32::INFINITY);
+            let mut best_index = izero;
+            while union != 0 {
+                let c = union.trailing_zeros() as usize;
+                union &= union - 1;
+                let d2 = dist2(d, [0, 1, 2].map(|a| _mm512_set1_ps(t.points[a][c])));
+                let candidate =
+                    _mm512_mask_test_epi32_mask(several, mask, _mm512_set1_epi32(1 << c));
+                let better = _mm512_mask_cmp_ps_mask::<_CMP_LT_OQ>(candidate, d2, best);
+                best = _mm512_mask_mov_ps(best, better, d2);
+                best_index = _mm512_mask_mov_epi32(best_index, better, _mm512_set1_epi32(c as i32));
+            }
+            index = _mm512_mask_mov_epi32(index, several, best_index);
+        }
+        // The error, damped where the palette cannot pay it back.
+        let mut err =
+            [0, 1, 2].map(|c| _mm512_sub_ps(v[c], _mm512_permutex2var_ps(w[c].0, index, w[c].1)));
+        let size = dist2(err, [zero; 3]);
+        let limit = _mm512_permutex2var_ps(pay.0, index, pay.1);
+        let damp = _mm512_cmp_ps_mask::<_CMP_GT_OQ>(size, limit);
+        err = err.map(|e| _mm512_maskz_mov_ps(active, _mm512_mask_mul_ps(e, damp, e, damping)));
+        last = err;
+        // The band's last row hands its error on to the next band.
+        if let Some(x) = step.checked_sub(LAG * (LANES - 1)).filter(|&x| x < width) {
+            let last_lane = _mm512_set1_epi32(LANES as i32 - 1);
+            for (row, e) in handed.iter_mut().zip(err) {
+                row[x] = _mm_cvtss_f32(_mm512_castps512_ps128(_mm512_permutexvar_ps(last_lane, e)));
+            }
+        }
+        // SAFETY: `skew` holds `steps · LANES` bytes (asserted) and `step < steps`.
+        unsafe {
+            _mm_storeu_si128(
+                skew.as_mut_ptr().add(step * LANES).cast(),
+                _mm512_cvtepi32_epi8(index),
+            )
+        };
+    }
+}
+
+/// A 32-entry table as the two registers `vpermt2ps` looks it up in.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn halves(table: &[f32; LANE_COLORS]) -> (__m512, __m512) {
+    // SAFETY: both loads read 16 of the table's 32 entries.
+    unsafe {
+        (
+            _mm512_loadu_ps(table.as_ptr()),
+            _mm512_loadu_ps(table.as_ptr().add(16)),
+        )
+    }
+}
+
+/// The working-space colours of the pixels numbered `pixel` in the `active` lanes (0 in the
+/// others).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn load(pixels: &Pixels, active: __mmask16, pixel: __m512i) -> [__m512; 3] {
+    let zero = _mm512_setzero_ps();
+    match *pixels {
+        Pixels::Levels { raw, step, table } => {
+            // Four bytes from the pixel's first, or from one byte before it for the last
+            // pixel of the image (shifted back), so no lane reads past the end.
+            let at = _mm512_mullo_epi32(pixel, _mm512_set1_epi32(step as i32));
+            let top = _mm512_set1_epi32(raw.len() as i32 - 4);
+            let from = _mm512_min_epi32(_mm512_max_epi32(at, _mm512_setzero_si512()), top);
+            // SAFETY: `from` is clamped to `0..=len − 4`, so each lane's four bytes are inside
+            // `raw` (the caller asserted `len ≥ 4` through the image's size).
+            let word = unsafe {
+                _mm512_mask_i32gather_epi32::<1>(
+                    _mm512_setzero_si512(),
+                    active,
+                    from,
+                    raw.as_ptr().cast(),
+                )
+            };
+            let word = _mm512_srlv_epi32(word, _mm512_slli_epi32::<3>(_mm512_sub_epi32(at, from)));
+            let byte = _mm512_set1_epi32(0xff);
+            [0, 8, 16].map(|s| {
+                let level = _mm512_and_si512(_mm512_srlv_epi32(word, _mm512_set1_epi32(s)), byte);
+                // SAFETY: `level` is a byte, `table` has 256 entries.
+                unsafe { _mm512_mask_i32gather_ps::<4>(zero, active, level, table.as_ptr()) }
+            })
+        }
+        Pixels::Converted(ref all) => {
+            let top = _mm512_set1_epi32(all.len() as i32 - 1);
+            let i = _mm512_min_epi32(_mm512_max_epi32(pixel, _mm512_setzero_si512()), top);
+            let i = _mm512_mullo_epi32(i, _mm512_set1_epi32(3));
+            [0, 1, 2].map(|c| {
+                // SAFETY: `i` is clamped to a pixel of `all`, and `c < 3` a channel of it.
+                unsafe {
+                    _mm512_mask_i32gather_ps::<4>(
+                        zero,
+                        active,
+                        _mm512_add_epi32(i, _mm512_set1_epi32(c)),
+                        all.as_ptr().cast(),
+                    )
+                }
+            })
+        }
+    }
+}
+
+/// `|a − b|²`, summed in the scalar code's order.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn dist2(a: [__m512; 3], b: [__m512; 3]) -> __m512 {
+    let [x, y, z] = [0, 1, 2].map(|c| {
+        let d = _mm512_sub_ps(a[c], b[c]);
+        _mm512_mul_ps(d, d)
+    });
+    _mm512_add_ps(_mm512_add_ps(x, y), z)
+}
+
+/// [`super::oklab::from_linear`] on 16 lanes, operation for operation (no fused
+/// multiply-adds), so each lane gets the scalar function's bits.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn oklab(rgb: [__m512; 3]) -> [__m512; 3] {
+    let apply = |m: &[[f32; 3]; 3], v: [__m512; 3]| {
+        m.map(|row| {
+            _mm512_add_ps(
+                _mm512_add_ps(
+                    _mm512_mul_ps(_mm512_set1_ps(row[0]), v[0]),
+                    _mm512_mul_ps(_mm512_set1_ps(row[1]), v[1]),
+                ),
+                _mm512_mul_ps(_mm512_set1_ps(row[2]), v[2]),
+            )
+        })
+    };
+    let lms = apply(&TO_LMS, rgb).map(|v| _mm512_max_ps(v, _mm512_setzero_ps()));
+    let third = _mm512_set1_ps(1.0 / 3.0);
+    let four = _mm512_set1_ps(4.0);
+    let roots = lms.map(|x| {
+        let bits = _mm512_cvtepi32_ps(_mm512_castps_si512(x));
+        let guess = _mm512_sub_epi32(
+            _mm512_set1_epi32(INVERSE_CBRT_GUESS as i32),
+            _mm512_cvttps_epi32(_mm512_mul_ps(bits, third)),
+        );
+        let mut y = _mm512_castsi512_ps(guess);
+        for _ in 0..3 {
+            let xy3 = _mm512_mul_ps(_mm512_mul_ps(_mm512_mul_ps(x, y), y), y);
+            y = _mm512_mul_ps(_mm512_mul_ps(y, _mm512_sub_ps(four, xy3)), third);
+        }
+        _mm512_mul_ps(_mm512_mul_ps(x, y), y)
+    });
+    apply(&TO_LAB, roots)
+}
