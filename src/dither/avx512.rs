@@ -26,6 +26,9 @@
 #[cfg(target_arch = "x86_64")]
 use std::arch::x86_64::*;
 
+use std::sync::atomic::{AtomicU32, AtomicUsize, Ordering};
+
+use super::diffusion::wait_until;
 use super::nearest::{LANE_COLORS, LaneTables};
 use super::oklab::{INVERSE_CBRT_GUESS, TO_LAB, TO_LMS};
 use super::space::Pixels;
@@ -68,8 +71,15 @@ struct Band<'a> {
 }
 
 /// Diffuse every row of the image whose pixels are `pixels` (`width × height`, all opaque)
-/// into `out`: the same indices as [`super::diffusion`]'s loop with these taps. `payback` and
-/// `damping` are that loop's limits on large errors, `overshoot` its clamp.
+/// into `out`, on `threads` threads: the same indices as [`super::diffusion`]'s loop with
+/// these taps. `payback` and `damping` are that loop's limits on large errors, `overshoot` its
+/// clamp.
+///
+/// Bands run as a wavefront, band `b` on thread `b % threads`: a band works on step `t` once
+/// the band above has handed down its last row's error up to column `t + 1`, and reports its
+/// progress every [`BLOCK`] steps. Band `b` hands its error on in row buffer
+/// `b % (threads + 1)`, which band `b + 1` reads; the next band to write that buffer runs on
+/// `b + 1`'s thread after it.
 ///
 /// Panics unless [`available`], or if the image is too large for 32-bit gather offsets.
 #[allow(clippy::too_many_arguments)]
@@ -82,6 +92,7 @@ pub(crate) fn diffuse(
     payback: &[f32],
     damping: f32,
     overshoot: f32,
+    threads: usize,
     out: &mut [u16],
 ) {
     assert!(available() && out.len() == width * height && payback.len() == tables.len);
@@ -102,46 +113,82 @@ pub(crate) fn diffuse(
         width,
         height,
     };
-    let steps = width + LAG * (LANES - 1);
-    let mut skew = vec![0u8; steps * LANES];
-    let mut above = [vec![0.0f32; width], vec![0.0; width], vec![0.0; width]];
-    let mut handed = above.clone();
+    let bands = height.div_ceil(LANES);
+    let threads = threads.clamp(1, bands);
+    let error_row = || -> Vec<AtomicU32> { (0..3 * width).map(|_| AtomicU32::new(0)).collect() };
+    let buffers: Vec<Vec<AtomicU32>> = (0..threads + 1).map(|_| error_row()).collect();
+    let none = error_row();
+    let progress: Vec<AtomicUsize> = (0..bands).map(|_| AtomicUsize::new(0)).collect();
+    let mut mine: Vec<Vec<(usize, &mut [u16])>> = (0..threads).map(|_| Vec::new()).collect();
     for (b, rows) in out.chunks_mut(width * LANES).enumerate() {
-        #[cfg(target_arch = "x86_64")]
-        // SAFETY: the features were checked; the lengths the gathers rely on are asserted
-        // above and in `band_avx512`.
-        unsafe {
-            band_avx512(&band, pixels, b * LANES, &above, &mut handed, &mut skew)
-        };
-        for (k, row) in rows.chunks_mut(width).enumerate() {
-            for (x, o) in row.iter_mut().enumerate() {
-                *o = skew[(x + LAG * k) * LANES + k] as u16;
+        mine[b % threads].push((b, rows));
+    }
+    let run = |mine: Vec<(usize, &mut [u16])>| {
+        let steps = width + LAG * (LANES - 1);
+        let mut skew = vec![0u8; steps * LANES];
+        for (b, rows) in mine {
+            let flow = Flow {
+                above: if b == 0 {
+                    &none
+                } else {
+                    &buffers[(b - 1) % buffers.len()]
+                },
+                handed: &buffers[b % buffers.len()],
+                ready: b.checked_sub(1).map(|a| &progress[a]),
+                done: &progress[b],
+            };
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: the features were checked; the lengths the gathers rely on are asserted
+            // above and in `band_avx512`.
+            unsafe {
+                band_avx512(&band, pixels, b * LANES, &flow, &mut skew)
+            };
+            for (k, row) in rows.chunks_mut(width).enumerate() {
+                for (x, o) in row.iter_mut().enumerate() {
+                    *o = skew[(x + LAG * k) * LANES + k] as u16;
+                }
             }
         }
-        std::mem::swap(&mut above, &mut handed);
+    };
+    if threads == 1 {
+        run(mine.pop().expect("one thread's bands"));
+    } else {
+        std::thread::scope(|scope| {
+            for bands in mine {
+                scope.spawn(|| run(bands));
+            }
+        });
     }
+}
+
+/// Steps a band does between two reports of its progress to the band below.
+const BLOCK: usize = 64;
+
+/// How one band's error comes in and goes out: row buffers of three channels of `width` f32s
+/// (as bits, channel-major), and the progress counters (steps done) of the band above and of
+/// this one. Relaxed loads and stores of the buffers are ordered by the counters'
+/// release/acquire.
+struct Flow<'a> {
+    above: &'a [AtomicU32],
+    handed: &'a [AtomicU32],
+    ready: Option<&'a AtomicUsize>,
+    done: &'a AtomicUsize,
 }
 
 /// Entries of the axis table (as in [`super::nearest`]).
 const AXIS_BITS: u32 = 12;
 
-/// Rows `y0 .. y0 + 16` of the image: `above` holds the error row `y0 − 1` handed down (zero
-/// for the first band), `handed` receives row `y0 + 15`'s, and `skew[t·16 + k]` the index of
-/// lane `k` at step `t`.
+/// Rows `y0 .. y0 + 16` of the image: `flow.above` holds the error row `y0 − 1` handed down
+/// (zero for the first band), `flow.handed` receives row `y0 + 15`'s, and `skew[t·16 + k]` the
+/// index of lane `k` at step `t`.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx512cd")]
-fn band_avx512(
-    band: &Band,
-    pixels: &Pixels,
-    y0: usize,
-    above: &[Vec<f32>; 3],
-    handed: &mut [Vec<f32>; 3],
-    skew: &mut [u8],
-) {
+fn band_avx512(band: &Band, pixels: &Pixels, y0: usize, flow: &Flow, skew: &mut [u8]) {
     let (width, t) = (band.width, band.tables);
     let steps = width + LAG * (LANES - 1);
     assert!(skew.len() == steps * LANES);
-    assert!(above.iter().chain(handed.iter()).all(|r| r.len() == width));
+    assert!(flow.above.len() == 3 * width && flow.handed.len() == 3 * width);
+    let (above, handed) = (flow.above, flow.handed);
     let lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
     // Lanes whose row is in the image.
     let rows = (band.height - y0).min(LANES);
@@ -179,17 +226,31 @@ fn band_avx512(
     // lane (lane 0 takes the row above the band), then the two before.
     let above_at = |x: usize| -> [f32; 3] {
         if x < width {
-            [above[0][x], above[1][x], above[2][x]]
+            [0, 1, 2].map(|c| f32::from_bits(above[c * width + x].load(Ordering::Relaxed)))
         } else {
             [0.0; 3]
         }
     };
+    // Up to a block's last read of the row above, `above[step + BLOCK]`: made at its step
+    // + 30.
+    let wait = |step: usize| {
+        if let Some(ready) = flow.ready {
+            wait_until(ready, (step + BLOCK + 1 + LAG * (LANES - 1)).min(steps));
+        }
+    };
+    wait(0);
     let first = above_at(0);
     let mut s1 = first.map(|v| _mm512_mask_mov_ps(zero, 1, _mm512_set1_ps(v)));
     let mut s2 = [zero; 3];
     let mut s3;
     let mut last = [zero; 3];
     for step in 0..steps {
+        if step % BLOCK == 0 {
+            if step > 0 {
+                flow.done.store(step, Ordering::Release);
+            }
+            wait(step);
+        }
         let x = _mm512_sub_epi32(_mm512_set1_epi32(step as i32), lag);
         let active = _mm512_mask_cmplt_epu32_mask(in_image, x, _mm512_set1_epi32(width as i32));
         let pixel = _mm512_add_epi32(start, _mm512_set1_epi32(step as i32));
@@ -275,8 +336,9 @@ fn band_avx512(
         // The band's last row hands its error on to the next band.
         if let Some(x) = step.checked_sub(LAG * (LANES - 1)).filter(|&x| x < width) {
             let last_lane = _mm512_set1_epi32(LANES as i32 - 1);
-            for (row, e) in handed.iter_mut().zip(err) {
-                row[x] = _mm_cvtss_f32(_mm512_castps512_ps128(_mm512_permutexvar_ps(last_lane, e)));
+            for (c, e) in err.into_iter().enumerate() {
+                let e = _mm_cvtss_f32(_mm512_castps512_ps128(_mm512_permutexvar_ps(last_lane, e)));
+                handed[c * width + x].store(e.to_bits(), Ordering::Relaxed);
             }
         }
         // SAFETY: `skew` holds `steps · LANES` bytes (asserted) and `step < steps`.
@@ -287,6 +349,7 @@ fn band_avx512(
             )
         };
     }
+    flow.done.store(steps, Ordering::Release);
 }
 
 /// A 32-entry table as the two registers `vpermt2ps` looks it up in.

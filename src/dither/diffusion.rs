@@ -195,14 +195,14 @@ pub(crate) fn diffuse(
     strength: f32,
     out: &mut [u16],
 ) {
-    if !serpentine && diffuse_in_lanes(work, search, kernel, strength, out) {
-        return;
-    }
     let threads = if serpentine || work.width * work.height < PARALLEL_PIXELS {
         1
     } else {
         rayon::current_num_threads().clamp(1, work.height.max(1))
     };
+    if !serpentine && diffuse_in_lanes(work, search, kernel, strength, threads, out) {
+        return;
+    }
     diffuse_on(work, search, kernel, serpentine, strength, threads, out);
 }
 
@@ -214,6 +214,7 @@ fn diffuse_in_lanes(
     search: &NearestSearch,
     kernel: &Kernel,
     strength: f32,
+    threads: usize,
     out: &mut [u16],
 ) -> bool {
     let fits = kernel.taps().iter().all(|t| t.dx.abs() <= 1 && t.dy <= 1);
@@ -242,6 +243,7 @@ fn diffuse_in_lanes(
         &payback,
         DAMPING,
         OVERSHOOT,
+        threads,
         out,
     );
     true
@@ -498,15 +500,20 @@ impl ErrorRing {
 
     /// Wait until row `y` has done `n` pixels.
     fn wait(&self, y: usize, n: usize) {
-        let mut spins = 0u32;
-        while self.progress[y].load(Ordering::Acquire) < n {
-            // The row above is on another thread, which may be descheduled on a busy machine.
-            if spins < 256 {
-                std::hint::spin_loop();
-                spins += 1;
-            } else {
-                std::thread::yield_now();
-            }
+        wait_until(&self.progress[y], n);
+    }
+}
+
+/// Wait until `progress` (of a row or band on another thread) reaches `n`.
+pub(crate) fn wait_until(progress: &AtomicUsize, n: usize) {
+    let mut spins = 0u32;
+    while progress.load(Ordering::Acquire) < n {
+        // The other thread may be descheduled on a busy machine.
+        if spins < 256 {
+            std::hint::spin_loop();
+            spins += 1;
+        } else {
+            std::thread::yield_now();
         }
     }
 }
@@ -674,18 +681,20 @@ mod tests {
                         Palette::new("random", (0..colours).map(|_| rng.random()).collect())
                             .unwrap();
                     let search = NearestSearch::new(&palette, space);
-                    for kernel in kernels {
-                        for strength in [1.0, 0.7] {
-                            let kernel = kernel.kernel();
-                            let mut lanes = vec![0u16; width as usize * height as usize];
+                    for (kernel, strength) in kernels.into_iter().zip([1.0, 0.7, 1.0]) {
+                        let kernel = kernel.kernel();
+                        let mut serial = vec![0u16; width as usize * height as usize];
+                        diffuse_on(&work, &search, &kernel, false, strength, 1, &mut serial);
+                        // Bands on one thread, and as a wavefront on two and three.
+                        for threads in 1..=3 {
+                            let mut lanes = vec![0u16; serial.len()];
                             assert!(diffuse_in_lanes(
-                                &work, &search, &kernel, strength, &mut lanes
+                                &work, &search, &kernel, strength, threads, &mut lanes
                             ));
-                            let mut serial = vec![0u16; lanes.len()];
-                            diffuse_on(&work, &search, &kernel, false, strength, 1, &mut serial);
                             assert!(
                                 lanes == serial,
-                                "{width}x{height} {space:?} {colours} colours {kernel:?} {strength}"
+                                "{width}x{height} {space:?} {colours} colours {kernel:?} \
+                                 {strength} on {threads} threads"
                             );
                             compared += 1;
                         }
@@ -693,7 +702,7 @@ mod tests {
                 }
             }
         }
-        assert_eq!(compared, 6 * 3 * 4 * 3 * 2);
+        assert_eq!(compared, 6 * 3 * 4 * 3 * 3);
     }
 
     #[test]
@@ -723,6 +732,7 @@ mod tests {
             &search(4, Space::default()),
             &fs,
             1.0,
+            2,
             &mut out
         ));
         let opaque = image::DynamicImage::from(image::RgbImage::new(8, 8));
@@ -733,10 +743,11 @@ mod tests {
             &search(4, Space::default()),
             &jjn,
             1.0,
+            2,
             &mut out
         ));
         assert_eq!(
-            diffuse_in_lanes(&work, &search(4, Space::default()), &fs, 1.0, &mut out),
+            diffuse_in_lanes(&work, &search(4, Space::default()), &fs, 1.0, 2, &mut out),
             avx512::available()
         );
     }
