@@ -20,6 +20,7 @@ use std::borrow::Cow;
 use std::collections::HashMap;
 
 use image::{DynamicImage, RgbImage};
+use multiversion::multiversion;
 use palette::convert::FromColorUnclamped;
 use palette::{LinSrgb, Oklab};
 use rayon::prelude::*;
@@ -342,7 +343,13 @@ const SCAN_ALL: usize = 32;
 
 /// For each of `group`'s points (at most [`GROUP`]; the rest of the result is 0), the index of
 /// the nearest centroid: the same distance, summed in the same order, and the same tie rule
-/// (the lowest index) as [`nearest_centroid`].
+/// (the lowest index) as [`nearest_centroid`]. Compiled also for AVX-512 and AVX2, chosen at
+/// run time: a group is then one or two registers per channel (no fused multiply-adds, so the
+/// same bits).
+#[multiversion(targets(
+    "x86_64+avx512f+avx512bw+avx512vl+avx512dq+avx2",
+    "x86_64+avx2"
+))]
 fn nearest_of_all(group: &[Point], centroids: &[[f32; 3]]) -> [usize; GROUP] {
     let q: [[f32; GROUP]; 3] =
         std::array::from_fn(|a| std::array::from_fn(|i| group.get(i).map_or(0.0, |p| p.lab[a])));
