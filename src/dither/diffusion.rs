@@ -15,6 +15,11 @@
 //! ([`Window`]), so the windows unroll. The accumulated value is clamped to one unit around
 //! the cube ([`OVERSHOOT`]), so error cannot run away where the palette does not reach.
 //!
+//! On a CPU with AVX-512, kernels of reach 1 (Floyd–Steinberg and the 3-tap kernels) over
+//! palettes of up to 32 colours, on opaque images, run in [`super::avx512`] instead: sixteen
+//! rows at a time, with the same indices and several times faster (BENCHMARKS.md). The loop
+//! here is the reference it is tested against, and the form for everything else.
+//!
 //! `serpentine` runs odd rows right to left with the kernel mirrored, which breaks up the
 //! diagonal "worms" of a fixed scan direction; `strength` scales the error handed on (0 is
 //! nearest colour, 1 the full kernel). Transparent pixels neither take nor give error. An error

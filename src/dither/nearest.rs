@@ -18,6 +18,9 @@
 //! corners. Corners are converted once for the whole grid, shared by the cells around them.
 //! The tests check the grid against the linear scan on a million random colours per space.
 //!
+//! The vector form of error diffusion reads the same grid as bit masks of candidates
+//! ([`LaneTables`]) and converts each query exactly, sixteen at a time.
+//!
 //! # Ranking without converting
 //!
 //! An exact conversion to Oklab costs three cube roots, most of a query's time.

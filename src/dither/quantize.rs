@@ -346,10 +346,7 @@ const SCAN_ALL: usize = 32;
 /// (the lowest index) as [`nearest_centroid`]. Compiled also for AVX-512 and AVX2, chosen at
 /// run time: a group is then one or two registers per channel (no fused multiply-adds, so the
 /// same bits).
-#[multiversion(targets(
-    "x86_64+avx512f+avx512bw+avx512vl+avx512dq+avx2",
-    "x86_64+avx2"
-))]
+#[multiversion(targets("x86_64+avx512f+avx512bw+avx512vl+avx512dq+avx2", "x86_64+avx2"))]
 fn nearest_of_all(group: &[Point], centroids: &[[f32; 3]]) -> [usize; GROUP] {
     let q: [[f32; GROUP]; 3] =
         std::array::from_fn(|a| std::array::from_fn(|i| group.get(i).map_or(0.0, |p| p.lab[a])));
