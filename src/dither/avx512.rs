@@ -29,9 +29,10 @@ use std::arch::x86_64::*;
 use std::sync::atomic::{AtomicU32, AtomicUsize, Ordering};
 
 use super::diffusion::wait_until;
+use super::nearest::NearestSearch;
 use super::nearest::{LANE_COLORS, LaneTables};
 use super::oklab::{INVERSE_CBRT_GUESS, TO_LAB, TO_LMS};
-use super::space::Pixels;
+use super::space::{Pixels, Working};
 
 /// Rows diffused together: the lanes of one register.
 pub(crate) const LANES: usize = 16;
@@ -46,6 +47,18 @@ pub(crate) fn available() -> bool {
     }
     #[cfg(not(target_arch = "x86_64"))]
     false
+}
+
+/// The tables of the vector forms, when the CPU, the image (opaque, small enough for 32-bit
+/// gather offsets), the palette and the spaces allow them.
+pub(crate) fn tables_for(work: &Working, search: &NearestSearch) -> Option<LaneTables> {
+    let pixels = work.width * work.height;
+    let fits = work.opaque.is_none() && (2..i32::MAX as usize / 4).contains(&pixels);
+    if fits && available() {
+        search.lane_tables()
+    } else {
+        None
+    }
 }
 
 /// A kernel that reaches one column either side and one row down: the weights (scaled by the
@@ -96,12 +109,7 @@ pub(crate) fn diffuse(
     out: &mut [u16],
 ) {
     assert!(available() && out.len() == width * height && payback.len() == tables.len);
-    assert!(width * height * 4 < i32::MAX as usize && width * height >= 2);
-    assert!(tables.axis.len() == 1 << AXIS_BITS && tables.masks.len() == 1 << (3 * tables.shift));
-    match pixels {
-        Pixels::Levels { raw, step, .. } => assert!(raw.len() == width * height * step),
-        Pixels::Converted(p) => assert!(p.len() == width * height),
-    }
+    check(tables, pixels, width, height);
     let mut limits = [f32::INFINITY; LANE_COLORS];
     limits[..payback.len()].copy_from_slice(payback);
     let band = Band {
@@ -161,6 +169,107 @@ pub(crate) fn diffuse(
     }
 }
 
+/// Row `y` of an opaque `width × height` image into `out`, sixteen pixels at a time: each
+/// pixel's nearest colour ([`super::nearest::NearestSearch::nearest`]), or, given a threshold
+/// per pixel, the colour [`super::ordered::choose`] picks at it. The same indices as those
+/// functions (tested).
+///
+/// Panics unless [`available`], or if the image is too large for 32-bit gather offsets.
+pub(crate) fn choose_row(
+    tables: &LaneTables,
+    pixels: &Pixels,
+    (width, height, y): (usize, usize, usize),
+    thresholds: Option<&[f32]>,
+    out: &mut [u16],
+) {
+    assert!(available() && out.len() == width && y < height);
+    assert!(thresholds.is_none_or(|t| t.len() == width));
+    check(tables, pixels, width, height);
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: the features were checked; the lengths the gathers rely on are asserted.
+    unsafe {
+        row_avx512(tables, pixels, width * y, thresholds, out)
+    }
+}
+
+/// What the gathers' safety rests on: the tables' lengths, and the pixels covering the image
+/// within 32-bit offsets.
+fn check(tables: &LaneTables, pixels: &Pixels, width: usize, height: usize) {
+    assert!(width * height * 4 < i32::MAX as usize && width * height >= 2);
+    assert!(tables.axis.len() == 1 << AXIS_BITS && tables.masks.len() == 1 << (3 * tables.shift));
+    match pixels {
+        Pixels::Levels { raw, step, .. } => assert!(raw.len() == width * height * step),
+        Pixels::Converted(p) => assert!(p.len() == width * height),
+    }
+}
+
+/// [`choose_row`] from pixel number `first` on.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512cd")]
+fn row_avx512(
+    t: &LaneTables,
+    pixels: &Pixels,
+    first: usize,
+    thresholds: Option<&[f32]>,
+    out: &mut [u16],
+) {
+    let lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+    let w = t.colors.map(|c| halves(&c));
+    let (zero, two) = (_mm512_setzero_ps(), _mm512_set1_ps(2.0));
+    for (x0, out) in (0..).step_by(LANES).zip(out.chunks_mut(LANES)) {
+        let n = out.len();
+        let active: __mmask16 = if n == LANES { !0 } else { (1 << n) - 1 };
+        let v = load(
+            pixels,
+            active,
+            _mm512_add_epi32(_mm512_set1_epi32((first + x0) as i32), lane),
+        );
+        let a = nearest(t, v, active);
+        let index = match thresholds {
+            None => a,
+            Some(thresholds) => {
+                let mut at = [0.0; LANES];
+                at[..n].copy_from_slice(&thresholds[x0..x0 + n]);
+                // SAFETY: `at` holds 16 floats.
+                let threshold = unsafe { _mm512_loadu_ps(at.as_ptr()) };
+                // `choose`: the colour on the other side of `v` from `a`, and the share of the
+                // way from `a` to it where `v` lies, against the threshold.
+                let ca = w.map(|(lo, hi)| _mm512_permutex2var_ps(lo, a, hi));
+                let on_a = (0..3).fold(active, |m, c| {
+                    _mm512_mask_cmp_ps_mask::<_CMP_EQ_OQ>(m, v[c], ca[c])
+                });
+                let reflected = [0, 1, 2].map(|c| _mm512_sub_ps(_mm512_mul_ps(two, v[c]), ca[c]));
+                let b = nearest(t, reflected, active & !on_a);
+                let cb = w.map(|(lo, hi)| _mm512_permutex2var_ps(lo, b, hi));
+                let d = [0, 1, 2].map(|c| _mm512_sub_ps(cb[c], ca[c]));
+                let from_a = [0, 1, 2].map(|c| _mm512_sub_ps(v[c], ca[c]));
+                let dot = |p: [__m512; 3], q: [__m512; 3]| {
+                    _mm512_add_ps(
+                        _mm512_add_ps(_mm512_mul_ps(p[0], q[0]), _mm512_mul_ps(p[1], q[1])),
+                        _mm512_mul_ps(p[2], q[2]),
+                    )
+                };
+                // `clamp(0, 1)` of a NaN (a colour listed twice) stays NaN and loses the
+                // comparison; `max` makes it 0, which loses it too.
+                let ratio = _mm512_min_ps(
+                    _mm512_max_ps(_mm512_div_ps(dot(from_a, d), dot(d, d)), zero),
+                    _mm512_set1_ps(1.0),
+                );
+                let take_b = _mm512_mask_cmp_ps_mask::<_CMP_GT_OQ>(
+                    active & !on_a & _mm512_cmpneq_epi32_mask(a, b),
+                    ratio,
+                    threshold,
+                );
+                _mm512_mask_mov_epi32(a, take_b, b)
+            }
+        };
+        let mut lanes = [0u16; LANES];
+        // SAFETY: `lanes` holds 16 u16s.
+        unsafe { _mm256_storeu_si256(lanes.as_mut_ptr().cast(), _mm512_cvtepi32_epi16(index)) };
+        out.copy_from_slice(&lanes[..n]);
+    }
+}
+
 /// Steps a band does between two reports of its progress to the band below.
 const BLOCK: usize = 64;
 
@@ -203,7 +312,6 @@ fn band_avx512(band: &Band, pixels: &Pixels, y0: usize, flow: &Flow, skew: &mut 
     );
     let lag = _mm512_slli_epi32::<1>(lane);
     let zero = _mm512_setzero_ps();
-    let izero = _mm512_setzero_si512();
     let w = t.colors.map(|c| halves(&c));
     let pay = halves(&band.payback);
     let [ahead, b_left, b_mid, b_right] = [
@@ -217,11 +325,7 @@ fn band_avx512(band: &Band, pixels: &Pixels, y0: usize, flow: &Flow, skew: &mut 
         _mm512_set1_ps(-band.overshoot),
         _mm512_set1_ps(1.0 + band.overshoot),
     );
-    let (one, top) = (_mm512_set1_ps(1.0), _mm512_set1_ps(1.0 - 1e-7));
     let damping = _mm512_set1_ps(band.damping);
-    let cells = _mm512_set1_epi32(((1u32 << (3 * t.shift)) - 1) as i32);
-    let shift = _mm_cvtsi32_si128(t.shift as i32);
-    let shift2 = _mm_cvtsi32_si128(2 * t.shift as i32);
     // The error handed down, by the step it was made at: `s1` the last step's, shifted down one
     // lane (lane 0 takes the row above the band), then the two before.
     let above_at = |x: usize| -> [f32; 3] {
@@ -274,57 +378,7 @@ fn band_avx512(band: &Band, pixels: &Pixels, y0: usize, flow: &Flow, skew: &mut 
             let e = _mm512_add_ps(from_above, _mm512_mul_ps(last[c], ahead));
             _mm512_min_ps(_mm512_max_ps(_mm512_add_ps(p[c], e), low), high)
         });
-        // The nearest colour: the cell's candidate mask, then, if any lane has several
-        // candidates, the exact ranking.
-        let q = v.map(|c| _mm512_min_ps(_mm512_max_ps(c, zero), one));
-        let at = q.map(|c| {
-            let bits = _mm512_castps_si512(_mm512_add_ps(one, _mm512_min_ps(c, top)));
-            let i = _mm512_and_si512(
-                _mm512_srli_epi32::<{ 23 - AXIS_BITS }>(bits),
-                _mm512_set1_epi32((1 << AXIS_BITS) - 1),
-            );
-            // SAFETY: `i` is masked to the table's asserted length.
-            unsafe { _mm512_i32gather_epi32::<4>(i, t.axis.as_ptr().cast()) }
-        });
-        let cell = _mm512_and_si512(
-            _mm512_or_si512(
-                _mm512_or_si512(
-                    _mm512_sll_epi32(at[0], shift2),
-                    _mm512_sll_epi32(at[1], shift),
-                ),
-                at[2],
-            ),
-            cells,
-        );
-        // SAFETY: `cell` is masked to the table's asserted length; inactive lanes read nothing
-        // and get colour 0's bit.
-        let mask = unsafe {
-            _mm512_mask_i32gather_epi32::<4>(
-                _mm512_set1_epi32(1),
-                active,
-                cell,
-                t.masks.as_ptr().cast(),
-            )
-        };
-        let several = _mm512_test_epi32_mask(mask, _mm512_sub_epi32(mask, _mm512_set1_epi32(1)));
-        let mut index = _mm512_sub_epi32(_mm512_set1_epi32(31), _mm512_lzcnt_epi32(mask));
-        if several != 0 {
-            let d = if t.oklab { oklab(q) } else { q };
-            let mut union = _mm512_mask_reduce_or_epi32(several, mask) as u32;
-            let mut best = _mm512_set1_ps(f32::INFINITY);
-            let mut best_index = izero;
-            while union != 0 {
-                let c = union.trailing_zeros() as usize;
-                union &= union - 1;
-                let d2 = dist2(d, [0, 1, 2].map(|a| _mm512_set1_ps(t.points[a][c])));
-                let candidate =
-                    _mm512_mask_test_epi32_mask(several, mask, _mm512_set1_epi32(1 << c));
-                let better = _mm512_mask_cmp_ps_mask::<_CMP_LT_OQ>(candidate, d2, best);
-                best = _mm512_mask_mov_ps(best, better, d2);
-                best_index = _mm512_mask_mov_epi32(best_index, better, _mm512_set1_epi32(c as i32));
-            }
-            index = _mm512_mask_mov_epi32(index, several, best_index);
-        }
+        let index = nearest(t, v, active);
         // The error, damped where the palette cannot pay it back.
         let mut err =
             [0, 1, 2].map(|c| _mm512_sub_ps(v[c], _mm512_permutex2var_ps(w[c].0, index, w[c].1)));
@@ -350,6 +404,69 @@ fn band_avx512(band: &Band, pixels: &Pixels, y0: usize, flow: &Flow, skew: &mut 
         };
     }
     flow.done.store(steps, Ordering::Release);
+}
+
+/// The palette index nearest to each active lane's working-space colour `v` (clamped to the
+/// unit cube), 0 in the others: [`super::nearest::NearestSearch::nearest`] lane by lane. The
+/// cell's candidate mask, then, if any lane has several candidates, the exact ranking.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512cd")]
+fn nearest(t: &LaneTables, v: [__m512; 3], active: __mmask16) -> __m512i {
+    let zero = _mm512_setzero_ps();
+    let (one, top) = (_mm512_set1_ps(1.0), _mm512_set1_ps(1.0 - 1e-7));
+    let q = v.map(|c| _mm512_min_ps(_mm512_max_ps(c, zero), one));
+    let at = q.map(|c| {
+        let bits = _mm512_castps_si512(_mm512_add_ps(one, _mm512_min_ps(c, top)));
+        let i = _mm512_and_si512(
+            _mm512_srli_epi32::<{ 23 - AXIS_BITS }>(bits),
+            _mm512_set1_epi32((1 << AXIS_BITS) - 1),
+        );
+        // SAFETY: `i` is masked to the table's length (asserted by the callers).
+        unsafe { _mm512_i32gather_epi32::<4>(i, t.axis.as_ptr().cast()) }
+    });
+    let (shift, shift2) = (
+        _mm_cvtsi32_si128(t.shift as i32),
+        _mm_cvtsi32_si128(2 * t.shift as i32),
+    );
+    let cell = _mm512_and_si512(
+        _mm512_or_si512(
+            _mm512_or_si512(
+                _mm512_sll_epi32(at[0], shift2),
+                _mm512_sll_epi32(at[1], shift),
+            ),
+            at[2],
+        ),
+        _mm512_set1_epi32(((1u32 << (3 * t.shift)) - 1) as i32),
+    );
+    // SAFETY: `cell` is masked to the table's length (asserted by the callers); inactive lanes
+    // read nothing and get colour 0's bit.
+    let mask = unsafe {
+        _mm512_mask_i32gather_epi32::<4>(
+            _mm512_set1_epi32(1),
+            active,
+            cell,
+            t.masks.as_ptr().cast(),
+        )
+    };
+    let several = _mm512_test_epi32_mask(mask, _mm512_sub_epi32(mask, _mm512_set1_epi32(1)));
+    let index = _mm512_sub_epi32(_mm512_set1_epi32(31), _mm512_lzcnt_epi32(mask));
+    if several == 0 {
+        return index;
+    }
+    let d = if t.oklab { oklab(q) } else { q };
+    let mut union = _mm512_mask_reduce_or_epi32(several, mask) as u32;
+    let mut best = _mm512_set1_ps(f32::INFINITY);
+    let mut best_index = _mm512_setzero_si512();
+    while union != 0 {
+        let c = union.trailing_zeros() as usize;
+        union &= union - 1;
+        let d2 = dist2(d, [0, 1, 2].map(|a| _mm512_set1_ps(t.points[a][c])));
+        let candidate = _mm512_mask_test_epi32_mask(several, mask, _mm512_set1_epi32(1 << c));
+        let better = _mm512_mask_cmp_ps_mask::<_CMP_LT_OQ>(candidate, d2, best);
+        best = _mm512_mask_mov_ps(best, better, d2);
+        best_index = _mm512_mask_mov_epi32(best_index, better, _mm512_set1_epi32(c as i32));
+    }
+    _mm512_mask_mov_epi32(index, several, best_index)
 }
 
 /// A 32-entry table as the two registers `vpermt2ps` looks it up in.

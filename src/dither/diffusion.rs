@@ -222,15 +222,10 @@ fn diffuse_in_lanes(
     threads: usize,
     out: &mut [u16],
 ) -> bool {
-    let fits = kernel.taps().iter().all(|t| t.dx.abs() <= 1 && t.dy <= 1);
-    let pixels = work.width * work.height;
-    if !fits || work.opaque.is_some() || !(2..i32::MAX as usize / 4).contains(&pixels) {
+    if !kernel.taps().iter().all(|t| t.dx.abs() <= 1 && t.dy <= 1) {
         return false;
     }
-    if !avx512::available() {
-        return false;
-    }
-    let Some(tables) = search.lane_tables() else {
+    let Some(tables) = avx512::tables_for(work, search) else {
         return false;
     };
     let window = Window::<3, 2>::weights(kernel, strength);

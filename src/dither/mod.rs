@@ -191,11 +191,21 @@ pub fn dither_working(work: &Working, palette: &Palette, opts: &DitherOptions) -
     let search = NearestSearch::new(palette, opts.space);
     let mut out = vec![0u16; work.width * work.height];
     let strength = opts.strength;
+    // Nearest colours sixteen at a time where the CPU and the image allow (the same indices).
+    let lanes = match opts.method {
+        Method::None => avx512::tables_for(work, &search),
+        _ => None,
+    };
     match &opts.method {
         Method::None => out
             .par_chunks_mut(work.width)
             .enumerate()
             .for_each(|(y, row)| {
+                if let Some(tables) = &lanes {
+                    let image = (work.width, work.height, y);
+                    avx512::choose_row(tables, work.pixels(), image, None, row);
+                    return;
+                }
                 for (x, o) in row.iter_mut().enumerate() {
                     let i = y * work.width + x;
                     *o = if work.is_opaque(i) {

@@ -13,6 +13,7 @@ use rand::{Rng, SeedableRng, rngs::StdRng};
 use rayon::prelude::*;
 
 use super::TRANSPARENT;
+use super::avx512;
 use super::nearest::NearestSearch;
 use super::space::Working;
 
@@ -116,6 +117,8 @@ pub(crate) fn dither_thresholds(
     out: &mut [u16],
 ) {
     let width = work.width;
+    // Sixteen pixels at a time where the CPU and the image allow (the same indices).
+    let lanes = avx512::tables_for(work, search);
     out.par_chunks_mut(width).enumerate().for_each(|(y, row)| {
         // A generator per row, seeded by (seed, row): the same bytes for any thread count.
         let mut rng = match thresholds {
@@ -124,15 +127,25 @@ pub(crate) fn dither_thresholds(
             )),
             _ => None,
         };
-        for (x, o) in row.iter_mut().enumerate() {
-            let i = y * width + x;
+        let mut at = |x: usize| {
             let t = match (&thresholds, rng.as_mut()) {
                 (Thresholds::Map(m), _) => m.at(x, y),
                 (Thresholds::Random(_), Some(r)) => r.random::<f32>(),
                 _ => 0.5,
             };
+            0.5 + strength * (t - 0.5)
+        };
+        if let Some(tables) = &lanes {
+            let row_thresholds: Vec<f32> = (0..width).map(at).collect();
+            let image = (width, work.height, y);
+            avx512::choose_row(tables, work.pixels(), image, Some(&row_thresholds), row);
+            return;
+        }
+        for (x, o) in row.iter_mut().enumerate() {
+            let i = y * width + x;
+            let t = at(x);
             *o = if work.is_opaque(i) {
-                choose(search, work.pixel(i), 0.5 + strength * (t - 0.5))
+                choose(search, work.pixel(i), t)
             } else {
                 TRANSPARENT
             };
@@ -163,7 +176,88 @@ pub(crate) fn choose(search: &NearestSearch, v: [f32; 3], t: f32) -> u16 {
 
 #[cfg(test)]
 mod tests {
+    use rand::Rng;
+
     use super::*;
+    use crate::dither::palette::Palette;
+    use crate::dither::space::{Colorspace, Distance, Space};
+
+    #[test]
+    fn the_lanes_choose_as_the_scalar_functions() {
+        if !avx512::available() {
+            eprintln!("no AVX-512 on this CPU: the vector form is not used, nothing to compare");
+            return;
+        }
+        let mut rng = StdRng::seed_from_u64(12);
+        let spaces = [
+            Space::default(),
+            Space {
+                colorspace: Colorspace::Linear,
+                distance: Distance::Linear,
+            },
+            Space {
+                colorspace: Colorspace::Srgb,
+                distance: Distance::Rgb,
+            },
+        ];
+        let mut compared = 0;
+        for (n, (width, height)) in [(37, 5), (16, 3), (1, 9), (100, 2)].into_iter().enumerate() {
+            for space in spaces {
+                for colours in [2, 7, 16, 32] {
+                    let mut colors: Vec<[u8; 3]> = (0..colours).map(|_| rng.random()).collect();
+                    // A colour listed twice: the share along a zero-length step is NaN.
+                    colors[colours - 1] = colors[0];
+                    let palette = Palette::new("random", colors.clone()).unwrap();
+                    // Every fifth pixel is a palette colour exactly.
+                    let rgb = image::RgbImage::from_fn(width, height, |x, y| {
+                        let k = (x + y * width) as usize;
+                        image::Rgb(if k.is_multiple_of(5) {
+                            colors[k % colours]
+                        } else {
+                            rng.random()
+                        })
+                    });
+                    let img = match n % 2 {
+                        0 => image::DynamicImage::from(rgb),
+                        _ => image::DynamicImage::from(image::DynamicImage::from(rgb).to_rgb16()),
+                    };
+                    let work = Working::load(&img, space.colorspace, 1);
+                    let search = NearestSearch::new(&palette, space);
+                    let tables = avx512::tables_for(&work, &search).expect("the vector form");
+                    let (w, h) = (width as usize, height as usize);
+                    for y in 0..h {
+                        let thresholds: Vec<f32> = (0..w).map(|_| rng.random()).collect();
+                        let (mut nearest, mut chosen) = (vec![0; w], vec![0; w]);
+                        let pixels = work.pixels();
+                        avx512::choose_row(&tables, pixels, (w, h, y), None, &mut nearest);
+                        avx512::choose_row(
+                            &tables,
+                            pixels,
+                            (w, h, y),
+                            Some(&thresholds),
+                            &mut chosen,
+                        );
+                        for x in 0..w {
+                            let v = work.pixel(y * w + x);
+                            assert_eq!(
+                                nearest[x],
+                                search.nearest(v),
+                                "{space:?} {colours} {x},{y}"
+                            );
+                            assert_eq!(
+                                chosen[x],
+                                choose(&search, v, thresholds[x]),
+                                "{space:?} {colours} {x},{y} at {}",
+                                thresholds[x]
+                            );
+                            compared += 1;
+                        }
+                    }
+                }
+            }
+        }
+        assert_eq!(compared, (37 * 5 + 16 * 3 + 9 + 100 * 2) * 3 * 4);
+    }
 
     fn ranks(m: &ThresholdMap) -> Vec<usize> {
         let n = m.values.len() as f32;
