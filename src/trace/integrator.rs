@@ -18,25 +18,21 @@
 //! shading arithmetic (lights, Snell, Phong) is in `f64` on the converted normals and
 //! directions, so the two precisions differ only where rounding decides what is hit.
 
-use arrayvec::ArrayVec;
 use glam::DVec3;
 
-use super::bvh::{Bvh, PACKET};
+use super::bvh::Bvh;
 use super::geom::SurfaceHit;
 use super::geom::ray::TraceRay;
-use super::light::Incidence;
+use super::light::{Incidence, PreparedLight};
 use super::plan::{MaterialPlan, Plan};
 use super::real::{Real, Vector};
 use super::scene::Rgb;
 use super::stats::RayCounts;
 
-/// What [`Integrator::primary_packet`] reuses from packet to packet: per light, the shadow rays
-/// gathered (lane, ray, limit) and the lanes found blocked.
-#[derive(Debug, Default)]
-pub struct PacketScratch<R: Real> {
-    shadow: Vec<ArrayVec<(usize, TraceRay<R>, R), PACKET>>,
-    blocked: Vec<[bool; PACKET]>,
-}
+#[path = "integrator_packet.rs"]
+mod packet;
+
+pub use packet::PacketScratch;
 
 /// Traces rays through one scene.
 #[derive(Debug, Clone, Copy)]
@@ -52,68 +48,6 @@ impl<R: Real> Integrator<'_, R> {
     pub fn primary(&self, origin: DVec3, dir: DVec3, counts: &mut RayCounts) -> Rgb {
         counts.primary += 1;
         self.radiance(dir, R::V::from_dvec3(origin), 0, counts)
-    }
-
-    /// [`Integrator::primary`] for up to [`PACKET`] coherent camera rays `(origin, unit dir)`
-    /// at once, colour `l` into `out[l]`: the same colours and ray counts. The camera rays are
-    /// traced as one packet, and the shadow rays of their hits toward each light as one packet
-    /// per light (rays to one light start close together and converge or run parallel);
-    /// mirror and refracted rays, which diverge, are traced one by one as in `primary`.
-    pub fn primary_packet(
-        &self,
-        rays: &[(DVec3, DVec3)],
-        out: &mut [Rgb],
-        scratch: &mut PacketScratch<R>,
-        counts: &mut RayCounts,
-    ) {
-        counts.primary += rays.len() as u64;
-        let trace: ArrayVec<TraceRay<R>, PACKET> = rays
-            .iter()
-            .map(|&(o, d)| TraceRay::new(R::V::from_dvec3(o), R::V::from_dvec3(d)))
-            .collect();
-        let hits = self
-            .bvh
-            .closest_hit_packet(&trace, R::INFINITY, &mut counts.traversal);
-        // Pass 1: the shadow rays `direct` would cast, gathered per light (`direct` run with a
-        // recorder in place of the test, its counts and colour discarded).
-        let lights = self.plan.lights.len();
-        let PacketScratch { shadow, blocked } = scratch;
-        shadow.resize_with(lights, ArrayVec::new);
-        shadow.iter_mut().for_each(ArrayVec::clear);
-        blocked.clear();
-        blocked.resize(lights, [false; PACKET]);
-        for (l, (hit, &(_, d))) in hits.iter().zip(rays).enumerate() {
-            let Some(hit) = hit else { continue };
-            let (m, n) = self.facing(hit, d);
-            if m.lit {
-                let mut ignored = RayCounts::default();
-                self.direct(hit, m, n, -d, &mut ignored, |j, inc, _| {
-                    let (ray, t_max) = self.shadow_ray(hit, inc);
-                    shadow[j].push((l, ray, t_max));
-                    true
-                });
-            }
-        }
-        for (j, rays) in shadow.iter().enumerate() {
-            if rays.is_empty() {
-                continue;
-            }
-            let (trace, t_max): (ArrayVec<TraceRay<R>, PACKET>, ArrayVec<R, PACKET>) =
-                rays.iter().map(|&(_, ray, t)| (ray, t)).unzip();
-            let found = self
-                .bvh
-                .any_hit_packet(&trace, &t_max, &mut counts.traversal);
-            for (k, &(l, _, _)) in rays.iter().enumerate() {
-                blocked[j][l] = found[k];
-            }
-        }
-        // Pass 2: shade each hit with the packet's shadow answers.
-        for (l, (hit, &(_, d))) in hits.iter().zip(rays).enumerate() {
-            out[l] = match hit {
-                None => self.plan.background,
-                Some(hit) => self.shade(hit, d, 0, counts, |j, _, _| blocked[j][l]),
-            };
-        }
     }
 
     /// The colour along the ray from `origin` (already in `R`: a spawned origin is exact there)
@@ -159,24 +93,42 @@ impl<R: Real> Integrator<'_, R> {
         if m.lit {
             color += self.direct(hit, m, n, -d, counts, blocked);
         }
-        if depth < self.plan.max_depth {
-            if let Some(ks) = m.reflect {
-                let r = d - 2.0 * d.dot(n) * n;
-                counts.reflection += 1;
-                let origin = hit.surface.offset_origin(R::V::from_dvec3(r));
-                color += ks * self.radiance(r, origin, depth + 1, counts);
-            }
-            if let Some((kt, ior)) = m.refract {
-                let entering = d.dot(hit.surface.normal.to_dvec3()) < 0.0;
-                let eta = if entering { 1.0 / ior } else { ior };
-                if let Some(t) = refract(d, n, eta) {
-                    counts.refraction += 1;
-                    let origin = hit.surface.offset_origin(R::V::from_dvec3(t));
-                    color += kt * self.radiance(t, origin, depth + 1, counts);
-                }
+        self.add_secondary(&mut color, hit, m, n, d, depth, counts);
+        color
+    }
+
+    /// Add to `color` what the mirror and refracted rays from `hit` bring (when `depth` is
+    /// below the plan's limit and the material asks for them), in that order: the last terms
+    /// of [`Integrator::shade`], shared with the packet path so both sum in the same order.
+    #[allow(clippy::too_many_arguments)]
+    fn add_secondary(
+        &self,
+        color: &mut Rgb,
+        hit: &SurfaceHit<R>,
+        m: &MaterialPlan,
+        n: DVec3,
+        d: DVec3,
+        depth: u32,
+        counts: &mut RayCounts,
+    ) {
+        if depth >= self.plan.max_depth {
+            return;
+        }
+        if let Some(ks) = m.reflect {
+            let r = d - 2.0 * d.dot(n) * n;
+            counts.reflection += 1;
+            let origin = hit.surface.offset_origin(R::V::from_dvec3(r));
+            *color += ks * self.radiance(r, origin, depth + 1, counts);
+        }
+        if let Some((kt, ior)) = m.refract {
+            let entering = d.dot(hit.surface.normal.to_dvec3()) < 0.0;
+            let eta = if entering { 1.0 / ior } else { ior };
+            if let Some(t) = refract(d, n, eta) {
+                counts.refraction += 1;
+                let origin = hit.surface.offset_origin(R::V::from_dvec3(t));
+                *color += kt * self.radiance(t, origin, depth + 1, counts);
             }
         }
-        color
     }
 
     /// The shadow ray from `hit` toward a light seen with `inc`, and its length limit.
@@ -208,30 +160,42 @@ impl<R: Real> Integrator<'_, R> {
         let mut sum = Rgb::ZERO;
         let p = hit.surface.p.to_dvec3();
         for (j, light) in self.plan.lights.iter().enumerate() {
-            let Some(inc) = light.incidence(p) else {
+            let Some((inc, n_dot_l)) = facing_light(light, p, n) else {
                 continue;
             };
-            let l = inc.toward;
-            let n_dot_l = n.dot(l);
-            if n_dot_l <= 0.0 {
-                continue;
-            }
             counts.shadow += 1;
             if blocked(j, &inc, counts) {
                 continue;
             }
-            let mut term = m.diffuse.map_or(Rgb::ZERO, |kd| kd * n_dot_l);
-            if let Some((ks, ns)) = m.highlight {
-                let r = 2.0 * n_dot_l * n - l;
-                let r_dot_v = r.dot(v);
-                if r_dot_v > 0.0 {
-                    term += ks * r_dot_v.powf(ns);
-                }
-            }
-            sum += inc.intensity * term;
+            sum += lit_term(m, n, v, &inc, n_dot_l);
         }
         sum
     }
+}
+
+/// What `light` delivers at `p` and N·L for the unit normal `n`, when it delivers something
+/// and faces the surface: then, and only then, a shadow ray is cast.
+#[inline(always)]
+fn facing_light(light: &PreparedLight, p: DVec3, n: DVec3) -> Option<(Incidence, f64)> {
+    let inc = light.incidence(p)?;
+    let n_dot_l = n.dot(inc.toward);
+    (n_dot_l > 0.0).then_some((inc, n_dot_l))
+}
+
+/// A visible light's term I · (Kd·N·L + Ks·(R·V)^ns) for unit normal `n` and unit `v` toward
+/// the viewer, with `n_dot_l` > 0 from [`facing_light`].
+#[inline(always)]
+fn lit_term(m: &MaterialPlan, n: DVec3, v: DVec3, inc: &Incidence, n_dot_l: f64) -> Rgb {
+    let l = inc.toward;
+    let mut term = m.diffuse.map_or(Rgb::ZERO, |kd| kd * n_dot_l);
+    if let Some((ks, ns)) = m.highlight {
+        let r = 2.0 * n_dot_l * n - l;
+        let r_dot_v = r.dot(v);
+        if r_dot_v > 0.0 {
+            term += ks * r_dot_v.powf(ns);
+        }
+    }
+    inc.intensity * term
 }
 
 /// Snell's law for unit `d` and unit `n` facing against `d`, with η = n_from / n_to; `None` on
