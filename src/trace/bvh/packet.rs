@@ -207,12 +207,26 @@ impl<R: Real> LeafVisit<R> for Closest<'_, R> {
 }
 
 /// Shadow answers: a lane is done (its limit −∞, never active again) at its first blocker,
-/// the packet when every lane is.
+/// the packet when every lane is. A leaf that [`LANES_PER_TRIANGLE`] or more lanes reach tests
+/// each triangle against all lanes at once, as [`Closest`] does; a lane blocked by a triangle
+/// drops out of the leaf's remaining ones, as it would leave [`Bvh::leaf_blocks`] (whose lane
+/// test accepts by `t < t_max` alone, as this one does), so the answers are the same.
 struct AnyHit<'a, R: Real> {
     rays: &'a [TraceRay<R>],
+    lanes: &'a SlabLanes<R>,
     t_max: &'a [R],
     found: [bool; PACKET],
     open: Mask,
+}
+
+impl<R: Real> AnyHit<'_, R> {
+    /// Lane `l` is blocked: done for good.
+    #[inline(always)]
+    fn block(&mut self, l: usize, limit: &mut [R; PACKET]) {
+        self.found[l] = true;
+        limit[l] = R::NEG_INFINITY;
+        self.open &= !(1 << l);
+    }
 }
 
 impl<R: Real> LeafVisit<R> for AnyHit<'_, R> {
@@ -224,12 +238,36 @@ impl<R: Real> LeafVisit<R> for AnyHit<'_, R> {
         mut mask: Mask,
         limit: &mut [R; PACKET],
     ) -> bool {
-        while mask != 0 {
-            let l = pop_lane(&mut mask);
-            if bvh.leaf_blocks(leaf, &self.rays[l], self.t_max[l]) {
-                self.found[l] = true;
-                limit[l] = R::NEG_INFINITY;
-                self.open &= !(1 << l);
+        if mask.count_ones() >= LANES_PER_TRIANGLE {
+            for i in 0..usize::from(bvh.leaves[leaf].triangles) {
+                let mut below = [R::NEG_INFINITY; PACKET];
+                let mut m = mask;
+                while m != 0 {
+                    let l = pop_lane(&mut m);
+                    below[l] = self.t_max[l];
+                }
+                let hits = self.lanes.triangle(&bvh.packs[leaf], i, &below);
+                let mut m = mask;
+                while m != 0 {
+                    let l = pop_lane(&mut m);
+                    if hits.t[l] < self.t_max[l] {
+                        self.block(l, limit);
+                        mask &= !(1 << l);
+                    }
+                }
+            }
+            while mask != 0 {
+                let l = pop_lane(&mut mask);
+                if bvh.leaf_spheres_block(leaf, &self.rays[l], self.t_max[l]) {
+                    self.block(l, limit);
+                }
+            }
+        } else {
+            while mask != 0 {
+                let l = pop_lane(&mut mask);
+                if bvh.leaf_blocks(leaf, &self.rays[l], self.t_max[l]) {
+                    self.block(l, limit);
+                }
             }
         }
         self.open == 0
@@ -313,13 +351,15 @@ impl<R: Real> Bvh<R> {
         for (limit, &t) in limit.iter_mut().zip(t_max) {
             *limit = cull_limit(t);
         }
+        let lanes = SlabLanes::new(rays);
         let mut visit = AnyHit {
             rays,
+            lanes: &lanes,
             t_max,
             found: [false; PACKET],
             open: (1 << rays.len()) - 1,
         };
-        self.traverse_packet(rays, &SlabLanes::new(rays), limit, counts, &mut visit);
+        self.traverse_packet(rays, &lanes, limit, counts, &mut visit);
         visit.found
     }
 
