@@ -306,16 +306,47 @@ impl Camera {
     /// The eye ray through continuous pixel position (`x`, `y`); `(i + 0.5, j + 0.5)` is the
     /// centre of column `i`, row `j` (row 0 at the top).
     pub fn ray(&self, x: f64, y: f64) -> Ray {
-        let s = self.pixel_to_plane(DVec2::new(x, y));
+        self.rays(&[x], &[y])[0]
+    }
+
+    /// [`Camera::ray`] through `N` positions at once, (`x[i]`, `y[i]`) into lane `i`: the
+    /// operations of [`pixel_to_plane`](Self::pixel_to_plane), the frame's `to_world` and
+    /// `normalize`, in their order, written over lanes so the compiler can vectorise across
+    /// them (a tracer's 4×4 block of camera rays). `ray` is its one-lane case, so each lane has
+    /// `ray`'s bits.
+    pub fn rays<const N: usize>(&self, x: &[f64; N], y: &[f64; N]) -> [Ray; N] {
+        let w = &self.window;
+        let (width, height) = (f64::from(self.width), f64::from(self.height));
+        let (plane_w, plane_h) = (w.width(), w.height());
+        let mut su = [0.0; N];
+        let mut sv = [0.0; N];
+        for i in 0..N {
+            su[i] = w.left + plane_w * (x[i] / width);
+            sv[i] = w.top - plane_h * (y[i] / height);
+        }
+        let Frame { u, v, w: back, .. } = self.frame;
         match self.rays {
-            Rays::Perspective { d } => Ray {
-                origin: self.eye,
-                dir: self.frame.to_world(DVec3::new(s.x, s.y, -d)).normalize(),
-            },
-            Rays::Parallel { dir, .. } => Ray {
-                origin: self.eye + self.frame.u * s.x + self.frame.v * s.y,
+            Rays::Perspective { d } => {
+                let mut dir = [[0.0; N]; 3];
+                for (a, dir) in dir.iter_mut().enumerate() {
+                    for i in 0..N {
+                        dir[i] = u[a] * su[i] + v[a] * sv[i] + back[a] * -d;
+                    }
+                }
+                let mut inv_len = [0.0; N];
+                for (i, inv_len) in inv_len.iter_mut().enumerate() {
+                    let [x, y, z] = [dir[0][i], dir[1][i], dir[2][i]];
+                    *inv_len = 1.0 / (x * x + y * y + z * z).sqrt();
+                }
+                std::array::from_fn(|i| Ray {
+                    origin: self.eye,
+                    dir: DVec3::new(dir[0][i], dir[1][i], dir[2][i]) * inv_len[i],
+                })
+            }
+            Rays::Parallel { dir, .. } => std::array::from_fn(|i| Ray {
+                origin: self.eye + u * su[i] + v * sv[i],
                 dir,
-            },
+            }),
         }
     }
 

@@ -61,7 +61,7 @@ impl<R: Real> Integrator<'_, R> {
             return self.plan.background;
         };
         self.shade(&hit, dir_f64, depth, counts, |_, inc, c| {
-            let (ray, t_max) = self.shadow_ray(&hit, inc);
+            let (ray, t_max) = self.shadow_ray(&hit, inc, None);
             self.bvh.any_hit(&ray, t_max, &mut c.traversal)
         })
     }
@@ -132,7 +132,14 @@ impl<R: Real> Integrator<'_, R> {
     }
 
     /// The shadow ray from `hit` toward a light seen with `inc`, and its length limit.
-    fn shadow_ray(&self, hit: &SurfaceHit<R>, inc: &Incidence) -> (TraceRay<R>, R) {
+    /// `same_direction` is a ray already cast toward the same light, when there is one: a
+    /// directional light's rays all have its direction, so that ray's precomputation is reused.
+    fn shadow_ray(
+        &self,
+        hit: &SurfaceHit<R>,
+        inc: &Incidence,
+        same_direction: Option<&TraceRay<R>>,
+    ) -> (TraceRay<R>, R) {
         match inc.position {
             Some(pos) => {
                 let (o, d, t_max) = hit.surface.ray_to(R::V::from_dvec3(pos));
@@ -141,7 +148,11 @@ impl<R: Real> Integrator<'_, R> {
             None => {
                 let l = R::V::from_dvec3(inc.toward);
                 let o = hit.surface.offset_origin(l);
-                (TraceRay::new(o, l), R::INFINITY)
+                let ray = match same_direction {
+                    Some(ray) => ray.from_origin(o),
+                    None => TraceRay::new(o, l),
+                };
+                (ray, R::INFINITY)
             }
         }
     }

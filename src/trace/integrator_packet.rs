@@ -16,9 +16,9 @@
 //! every ray count are those of [`Integrator::primary`] (tested in `render_tests.rs`).
 
 use arrayvec::ArrayVec;
-use glam::DVec3;
 
 use super::{Integrator, facing_light, lit_term};
+use crate::project::Ray;
 use crate::trace::bvh::PACKET;
 use crate::trace::geom::ray::TraceRay;
 use crate::trace::real::{Real, Vector};
@@ -69,19 +69,22 @@ impl<R: Real> Default for PacketScratch<R> {
 }
 
 impl<R: Real> Integrator<'_, R> {
-    /// [`Integrator::primary`] for up to [`PACKET`] coherent camera rays `(origin, unit dir)`
-    /// at once, colour `l` into `out[l]`: the same colours and ray counts.
+    /// [`Integrator::primary`] for up to [`PACKET`] coherent camera rays at once, colour `l`
+    /// into `out[l]`: the same colours and ray counts.
     pub fn primary_packet(
         &self,
-        rays: &[(DVec3, DVec3)],
+        rays: &[Ray],
         out: &mut [Rgb],
         scratch: &mut PacketScratch<R>,
         counts: &mut RayCounts,
     ) {
         counts.primary += rays.len() as u64;
         let mut trace = ArrayVec::<TraceRay<R>, PACKET>::new();
-        for &(o, d) in rays {
-            trace.push(TraceRay::new(R::V::from_dvec3(o), R::V::from_dvec3(d)));
+        for ray in rays {
+            trace.push(TraceRay::new(
+                R::V::from_dvec3(ray.origin),
+                R::V::from_dvec3(ray.dir),
+            ));
         }
         let hits = self
             .bvh
@@ -92,7 +95,7 @@ impl<R: Real> Integrator<'_, R> {
         shadow.iter_mut().for_each(ShadowPacket::clear);
         // Pass 1: ambient terms, and per light the lanes' terms and shadow rays.
         let mut lit = [false; PACKET];
-        for (l, (hit, &(_, d))) in hits.iter().zip(rays).enumerate() {
+        for (l, (hit, &Ray { dir: d, .. })) in hits.iter().zip(rays).enumerate() {
             let Some(hit) = hit else {
                 out[l] = self.plan.background;
                 continue;
@@ -108,7 +111,7 @@ impl<R: Real> Integrator<'_, R> {
                 let Some((inc, n_dot_l)) = facing_light(light, p, n) else {
                     continue;
                 };
-                let (ray, t_max) = self.shadow_ray(hit, &inc);
+                let (ray, t_max) = self.shadow_ray(hit, &inc, packet.rays.last());
                 packet.terms[packet.lanes.len()] = lit_term(m, n, -d, &inc, n_dot_l);
                 packet.lanes.push(l as u8);
                 packet.rays.push(ray);
@@ -132,7 +135,7 @@ impl<R: Real> Integrator<'_, R> {
             }
         }
         // Pass 2: the direct sums, then the secondary rays one by one.
-        for (l, (hit, &(_, d))) in hits.iter().zip(rays).enumerate() {
+        for (l, (hit, &Ray { dir: d, .. })) in hits.iter().zip(rays).enumerate() {
             let Some(hit) = hit else { continue };
             if lit[l] {
                 out[l] += sums[l];

@@ -11,7 +11,6 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
 use arrayvec::ArrayVec;
-use glam::DVec3;
 use rayon::prelude::*;
 
 use super::bvh::{Bvh, PACKET};
@@ -20,7 +19,7 @@ use super::integrator::{Integrator, PacketScratch};
 use super::plan::Plan;
 use super::real::{Precision, Real};
 use super::region::Region;
-use super::sampling::Sampling;
+use super::sampling::{CENTRE, Sampling};
 use super::scene::{Rgb, Scene, SceneError};
 use super::stats::RayCounts;
 use crate::project::{Camera, CameraError};
@@ -194,7 +193,10 @@ fn render_in<R: Real>(scene: &Scene, opts: &RenderOptions<'_>) -> Result<Rendere
     })
 }
 
-/// Trace every tile of `region` in parallel and assemble its pixels in row-major order.
+/// Trace every tile of `region` in parallel, straight into the region's row-major pixels: the
+/// work is split in bands of [`TILE`] rows (each a disjoint slice of the film, so no tile needs
+/// its own buffer to be copied in afterwards), traced tile by tile left to right with one
+/// [`TileScratch`] per worker.
 fn trace_tiles<R: Real>(
     integrator: &Integrator<'_, R>,
     camera: &Camera,
@@ -204,100 +206,146 @@ fn trace_tiles<R: Real>(
     single_rays: bool,
 ) -> (Vec<[f32; 3]>, RayCounts) {
     let (w, h) = (region.width(), region.height());
-    let tiles_x = w.div_ceil(TILE);
-    let tiles_y = h.div_ceil(TILE);
     let total = region.area();
     let done = AtomicU64::new(0);
-    let tiles: Vec<(u32, u32, Vec<[f32; 3]>, RayCounts)> = (0..tiles_x * tiles_y)
-        .into_par_iter()
-        .map(|k| {
-            let (tx, ty) = (k % tiles_x * TILE, k / tiles_x * TILE);
-            let (tw, th) = (TILE.min(w - tx), TILE.min(h - ty));
-            let (x0, y0) = (region.x0() + tx, region.y0() + ty);
-            let mut counts = RayCounts::default();
-            let out = if single_rays {
-                let mut out = Vec::with_capacity((tw * th) as usize);
-                let mut offsets = Vec::with_capacity(sampling.samples() as usize);
-                for y in y0..y0 + th {
-                    for x in x0..x0 + tw {
-                        let c = pixel(
-                            integrator,
-                            camera,
-                            sampling,
-                            x,
-                            y,
-                            &mut offsets,
-                            &mut counts,
-                        );
-                        out.push(rgb32(c));
-                    }
-                }
-                out
-            } else {
-                tile_in_packets(integrator, camera, sampling, (x0, y0, tw, th), &mut counts)
-            };
-            if let Some(report) = progress {
-                let now = done.fetch_add((tw * th) as u64, Ordering::Relaxed) + (tw * th) as u64;
-                report(now, total);
-            }
-            (tx, ty, out, counts)
-        })
-        .collect();
     let mut pixels = vec![[0.0f32; 3]; total as usize];
-    let mut counts = RayCounts::default();
-    for (tx, ty, out, c) in tiles {
-        counts += c;
-        let tw = TILE.min(w - tx) as usize;
-        for (row, chunk) in out.chunks(tw).enumerate() {
-            let start = (ty as usize + row) * w as usize + tx as usize;
-            pixels[start..start + tw].copy_from_slice(chunk);
+    let counts = pixels
+        .par_chunks_mut((w * TILE) as usize)
+        .enumerate()
+        .map_init(TileScratch::default, |scratch, (band, rows)| {
+            let ty = band as u32 * TILE;
+            let th = TILE.min(h - ty);
+            let mut counts = RayCounts::default();
+            for tx in (0..w).step_by(TILE as usize) {
+                let tw = TILE.min(w - tx);
+                let tile = Tile {
+                    x0: region.x0() + tx,
+                    y0: region.y0() + ty,
+                    width: tw,
+                    height: th,
+                    stride: w as usize,
+                };
+                let out = &mut rows[tx as usize..];
+                if single_rays {
+                    for y in 0..th {
+                        for x in 0..tw {
+                            let (px, py) = (tile.x0 + x, tile.y0 + y);
+                            let c = pixel(
+                                integrator,
+                                camera,
+                                sampling,
+                                px,
+                                py,
+                                &mut scratch.offsets[0],
+                                &mut counts,
+                            );
+                            out[tile.index(x, y)] = rgb32(c);
+                        }
+                    }
+                } else {
+                    tile_in_packets(
+                        integrator,
+                        camera,
+                        sampling,
+                        tile,
+                        out,
+                        scratch,
+                        &mut counts,
+                    );
+                }
+                if let Some(report) = progress {
+                    let n = u64::from(tw * th);
+                    report(done.fetch_add(n, Ordering::Relaxed) + n, total);
+                }
+            }
+            counts
+        })
+        .reduce(RayCounts::default, |mut a, b| {
+            a += b;
+            a
+        });
+    (pixels, counts)
+}
+
+/// A tile of the film: its full-image corner and size, and the row stride of the slice that
+/// holds it (starting at its top-left pixel).
+#[derive(Debug, Clone, Copy)]
+struct Tile {
+    x0: u32,
+    y0: u32,
+    width: u32,
+    height: u32,
+    stride: usize,
+}
+
+impl Tile {
+    /// The position of tile pixel (x, y) in the slice.
+    fn index(&self, x: u32, y: u32) -> usize {
+        y as usize * self.stride + x as usize
+    }
+}
+
+/// What a worker reuses from tile to tile: per pixel of a 4×4 block its sample offsets (the
+/// first also serves single rays), and the integrator's packet scratch.
+struct TileScratch<R: Real> {
+    offsets: [Vec<[f64; 2]>; PACKET],
+    packet: PacketScratch<R>,
+}
+
+impl<R: Real> Default for TileScratch<R> {
+    fn default() -> Self {
+        TileScratch {
+            offsets: std::array::from_fn(|_| Vec::new()),
+            packet: PacketScratch::default(),
         }
     }
-    (pixels, counts)
 }
 
 fn rgb32(c: Rgb) -> [f32; 3] {
     [c.x as f32, c.y as f32, c.z as f32]
 }
 
-/// The pixels of the tile at full-image `(x0, y0)` of `tw`×`th` pixels, row-major, traced in
-/// 4×4 blocks: sample `s` of a block's pixels is one packet. Each pixel's samples are summed in
-/// sample order as [`pixel`] sums them, so the colours are its bits.
+/// The pixels of `tile` into `out` (see [`Tile::index`]), traced in 4×4 blocks: sample `s` of a
+/// block's pixels is one packet. Each pixel's samples are summed in sample order as [`pixel`]
+/// sums them, so the colours are its bits.
 fn tile_in_packets<R: Real>(
     integrator: &Integrator<'_, R>,
     camera: &Camera,
     sampling: Sampling,
-    (x0, y0, tw, th): (u32, u32, u32, u32),
+    tile: Tile,
+    out: &mut [[f32; 3]],
+    scratch: &mut TileScratch<R>,
     counts: &mut RayCounts,
-) -> Vec<[f32; 3]> {
+) {
     const SIDE: u32 = 4;
     let n = sampling.samples() as usize;
-    let mut out = vec![[0.0f32; 3]; (tw * th) as usize];
-    // Per pixel of a block: its position in `out`, its coordinates and its sample offsets.
+    let TileScratch { offsets, packet } = scratch;
+    // Per pixel of a block: its position in `out` and its full-image coordinates.
     let mut block: ArrayVec<(usize, u32, u32), PACKET> = ArrayVec::new();
-    let mut offsets: Vec<Vec<[f64; 2]>> = (0..PACKET).map(|_| Vec::with_capacity(n)).collect();
-    let mut rays: ArrayVec<(DVec3, DVec3), PACKET> = ArrayVec::new();
     let mut colors = [Rgb::ZERO; PACKET];
-    let mut scratch = PacketScratch::default();
-    for by in (0..th).step_by(SIDE as usize) {
-        for bx in (0..tw).step_by(SIDE as usize) {
+    for by in (0..tile.height).step_by(SIDE as usize) {
+        for bx in (0..tile.width).step_by(SIDE as usize) {
             block.clear();
-            for y in by..(by + SIDE).min(th) {
-                for x in bx..(bx + SIDE).min(tw) {
-                    let (px, py) = (x0 + x, y0 + y);
-                    sampling.offsets(px, py, &mut offsets[block.len()]);
-                    block.push(((y * tw + x) as usize, px, py));
+            for y in by..(by + SIDE).min(tile.height) {
+                for x in bx..(bx + SIDE).min(tile.width) {
+                    let (px, py) = (tile.x0 + x, tile.y0 + y);
+                    if n > 1 {
+                        sampling.offsets(px, py, &mut offsets[block.len()]);
+                    }
+                    block.push((tile.index(x, y), px, py));
                 }
             }
             let mut sums = [Rgb::ZERO; PACKET];
+            // Lanes past the block's pixels keep position 0 and are not traced.
+            let (mut xs, mut ys) = ([0.0; PACKET], [0.0; PACKET]);
             for s in 0..n {
-                rays.clear();
-                for (pixel_offsets, &(_, x, y)) in offsets.iter().zip(&block) {
-                    let [dx, dy] = pixel_offsets[s];
-                    let ray = camera.ray(f64::from(x) + dx, f64::from(y) + dy);
-                    rays.push((ray.origin, ray.dir));
+                for (p, &(_, x, y)) in block.iter().enumerate() {
+                    let [dx, dy] = if n > 1 { offsets[p][s] } else { CENTRE };
+                    xs[p] = f64::from(x) + dx;
+                    ys[p] = f64::from(y) + dy;
                 }
-                integrator.primary_packet(&rays, &mut colors, &mut scratch, counts);
+                let rays = camera.rays(&xs, &ys);
+                integrator.primary_packet(&rays[..block.len()], &mut colors, packet, counts);
                 for (sum, &c) in sums.iter_mut().zip(&colors[..block.len()]) {
                     *sum += c;
                 }
@@ -307,7 +355,6 @@ fn tile_in_packets<R: Real>(
             }
         }
     }
-    out
 }
 
 /// The colour of full-image pixel (x, y): the mean of its samples, summed in sample order (a box

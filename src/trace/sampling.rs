@@ -38,6 +38,9 @@ impl Default for Sampling {
 /// The largest number of samples per pixel accepted.
 pub const MAX_SAMPLES: u32 = 1 << 16;
 
+/// The one sub-pixel position of a single sample: the pixel's centre.
+pub const CENTRE: [f64; 2] = [0.5, 0.5];
+
 /// Samples per pixel outside `1..=MAX_SAMPLES`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
 #[error("samples per pixel: expected 1 to {MAX_SAMPLES}, found {0}")]
@@ -83,7 +86,7 @@ impl Sampling {
     pub fn offsets(&self, x: u32, y: u32, out: &mut Vec<[f64; 2]>) {
         out.clear();
         if self.samples == 1 {
-            out.push([0.5, 0.5]);
+            out.push(CENTRE);
             return;
         }
         let mut rng = ChaCha8Rng::seed_from_u64(pixel_seed(x, y, self.seed));
