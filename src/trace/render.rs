@@ -338,9 +338,10 @@ fn tile_in_packets<R: Real>(
             let mut sums = [Rgb::ZERO; PACKET];
             // Lanes past the block's pixels keep position 0 and are not traced.
             let (mut xs, mut ys) = ([0.0; PACKET], [0.0; PACKET]);
+            let offset = |p: usize, s: usize| if n > 1 { offsets[p][s] } else { CENTRE };
             for s in 0..n {
                 for (p, &(_, x, y)) in block.iter().enumerate() {
-                    let [dx, dy] = if n > 1 { offsets[p][s] } else { CENTRE };
+                    let [dx, dy] = offset(p, s);
                     xs[p] = f64::from(x) + dx;
                     ys[p] = f64::from(y) + dy;
                 }
