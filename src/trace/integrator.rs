@@ -67,6 +67,7 @@ impl<R: Real> Integrator<'_, R> {
     }
 
     /// The hit's material and its shading normal turned to face the incoming unit `d`.
+    #[inline(always)]
     fn facing(&self, hit: &SurfaceHit<R>, d: DVec3) -> (&MaterialPlan, DVec3) {
         let m = &self.plan.materials[hit.material as usize];
         let shading = hit.shading_normal.to_dvec3();
@@ -134,6 +135,7 @@ impl<R: Real> Integrator<'_, R> {
     /// The shadow ray from `hit` toward a light seen with `inc`, and its length limit.
     /// `same_direction` is a ray already cast toward the same light, when there is one: a
     /// directional light's rays all have its direction, so that ray's precomputation is reused.
+    #[inline(always)]
     fn shadow_ray(
         &self,
         hit: &SurfaceHit<R>,

@@ -16,6 +16,7 @@
 //! every ray count are those of [`Integrator::primary`] (tested in `render_tests.rs`).
 
 use arrayvec::ArrayVec;
+use multiversion::multiversion;
 
 use super::{Integrator, facing_light, lit_term};
 use crate::project::Ray;
@@ -72,6 +73,19 @@ impl<R: Real> Integrator<'_, R> {
     /// [`Integrator::primary`] for up to [`PACKET`] coherent camera rays at once, colour `l`
     /// into `out[l]`: the same colours and ray counts.
     pub fn primary_packet(
+        &self,
+        rays: &[Ray],
+        out: &mut [Rgb],
+        scratch: &mut PacketScratch<R>,
+        counts: &mut RayCounts,
+    ) {
+        primary_packet_dispatched(self, rays, out, scratch, counts);
+    }
+
+    /// [`Integrator::primary_packet`] as written, inlined into each compilation
+    /// [`primary_packet_dispatched`] chooses from.
+    #[inline(always)]
+    fn primary_packet_portable(
         &self,
         rays: &[Ray],
         out: &mut [Rgb],
@@ -146,4 +160,21 @@ impl<R: Real> Integrator<'_, R> {
             }
         }
     }
+}
+
+/// The shading passes compiled again for AVX-512 and AVX2 and chosen at run time, as the BVH's
+/// queries are (`bvh/dispatch.rs`): no FMA, so every rounding is the portable code's (the
+/// packet test in `render_tests.rs` compares with the recursion, which is not dispatched).
+#[multiversion(targets(
+    "x86_64+avx512f+avx512bw+avx512vl+avx512dq+avx2+bmi1+bmi2+lzcnt+popcnt",
+    "x86_64+avx2+bmi1+bmi2+lzcnt+popcnt"
+))]
+fn primary_packet_dispatched<R: Real>(
+    integrator: &Integrator<'_, R>,
+    rays: &[Ray],
+    out: &mut [Rgb],
+    scratch: &mut PacketScratch<R>,
+    counts: &mut RayCounts,
+) {
+    integrator.primary_packet_portable(rays, out, scratch, counts);
 }

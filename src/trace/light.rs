@@ -100,6 +100,7 @@ impl PreparedLight {
 
     /// What the light delivers at `p`, or `None` when it delivers nothing (outside a spot cone,
     /// a black light, or `p` at the light's position): then no shadow ray is needed.
+    #[inline(always)]
     pub fn incidence(&self, p: DVec3) -> Option<Incidence> {
         match *self {
             PreparedLight::Directional { color, toward } => {

@@ -30,6 +30,7 @@ pub struct SurfacePoint<R: Real> {
 impl<R: Real> SurfacePoint<R> {
     /// The origin for a ray leaving in direction `w`: offset along the normal, toward `w`'s side,
     /// by the error bound projected on the normal, each coordinate rounded away from the surface.
+    #[inline(always)]
     pub fn offset_origin(&self, w: R::V) -> R::V {
         let d = self.normal.abs().dot(self.error);
         let mut offset = self.normal * d;
@@ -50,6 +51,7 @@ impl<R: Real> SurfacePoint<R> {
 
     /// A ray toward `target` (a point light): origin, unit direction, and the distance at which
     /// to stop, just short of the target.
+    #[inline(always)]
     pub fn ray_to(&self, target: R::V) -> (R::V, R::V, R) {
         let towards = target - self.p;
         let origin = self.offset_origin(towards);

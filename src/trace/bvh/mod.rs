@@ -275,6 +275,7 @@ impl<R: Real> Bvh<R> {
     }
 
     /// The surface at primitive `index`'s hit by `ray`.
+    #[inline(always)]
     fn complete(&self, ray: &TraceRay<R>, index: usize, hit: &PrimitiveHit<R>) -> SurfaceHit<R> {
         match (&self.primitives[index], hit.b) {
             (Primitive::Sphere(s), _) => s.complete(ray.origin, ray.dir, hit.t),

@@ -288,6 +288,7 @@ impl<R: Real> Bvh<R> {
 
     /// [`Bvh::closest_hit`] for each of up to [`PACKET`] rays: [`Bvh::closest_packet`]
     /// completed.
+    #[inline(always)]
     pub fn closest_hit_packet(
         &self,
         rays: &[TraceRay<R>],

@@ -22,6 +22,7 @@ pub struct TraceRay<R: Real> {
 
 impl<R: Real> TraceRay<R> {
     /// Prepare a ray; `dir` must have unit length (t is then a distance).
+    #[inline(always)]
     pub fn new(origin: R::V, dir: R::V) -> TraceRay<R> {
         let a = dir.abs().to_array();
         let kz = if a[0] > a[1] {
@@ -48,6 +49,7 @@ impl<R: Real> TraceRay<R> {
     /// The same direction from `origin`: every precomputed field depends on the direction
     /// alone, so this is [`TraceRay::new`]`(origin, self.dir)` without its divisions (the
     /// shadow rays of a packet toward one directional light share their direction).
+    #[inline(always)]
     pub fn from_origin(&self, origin: R::V) -> TraceRay<R> {
         TraceRay { origin, ..*self }
     }

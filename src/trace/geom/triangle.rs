@@ -57,6 +57,7 @@ impl<R: Real> TriangleGeom<R> {
     /// Complete a hit: point and error bound from the barycentrics (pbrt-v4: γ(7)·Σ|bᵢpᵢ|), the
     /// geometric normal by the winding (flipped toward the interpolated normals for a
     /// `normal_triangle`), and the shading normal.
+    #[inline(always)]
     pub fn complete(&self, hit: &TriangleHit<R>) -> SurfaceHit<R> {
         let [b0, b1, b2] = hit.b;
         let [p0, p1, p2] = self.p;
