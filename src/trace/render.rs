@@ -1,7 +1,7 @@
 //! Rendering: the whole data path from a validated scene to a film, with counts and timings.
 //!
 //! scene → [`Plan`] → [`Bvh`] → camera → tiles of 16×16 pixels traced in parallel (rayon, on a
-//! pool of `threads` when given) → [`Film`]. Each pixel is the mean of its samples
+//! pool of `threads` when given, in bands of 16 rows written straight into the film) → [`Film`]. Each pixel is the mean of its samples
 //! ([`Sampling`]: the centre alone by default), whose jitter is seeded per pixel; tiles are
 //! independent and counted separately, so the image and the counts are the same for any thread
 //! count. A [`Region`] renders only part of the image (the film is then that rectangle, with the
