@@ -49,6 +49,27 @@ pub(crate) fn available() -> bool {
     false
 }
 
+/// The spaces whose map to the distance space the vector forms compute (Oklab of linear
+/// light, and the two identities): the tests compare the forms in each.
+#[cfg(test)]
+pub(crate) const SPACES: [super::Space; 3] = {
+    use super::{Colorspace, Distance, Space};
+    [
+        Space {
+            colorspace: Colorspace::Linear,
+            distance: Distance::Oklab,
+        },
+        Space {
+            colorspace: Colorspace::Linear,
+            distance: Distance::Linear,
+        },
+        Space {
+            colorspace: Colorspace::Srgb,
+            distance: Distance::Rgb,
+        },
+    ]
+};
+
 /// The tables of the vector forms, when the CPU, the image (opaque, small enough for 32-bit
 /// gather offsets), the palette and the spaces allow them.
 pub(crate) fn tables_for(work: &Working, search: &NearestSearch) -> Option<LaneTables> {

@@ -639,17 +639,6 @@ mod tests {
             return;
         }
         let mut rng = StdRng::seed_from_u64(11);
-        let spaces = [
-            Space::default(),
-            Space {
-                colorspace: Colorspace::Linear,
-                distance: crate::dither::space::Distance::Linear,
-            },
-            Space {
-                colorspace: Colorspace::Srgb,
-                distance: crate::dither::space::Distance::Rgb,
-            },
-        ];
         let kernels = [
             ErrorDiffusion::FloydSteinberg,
             ErrorDiffusion::FalseFloydSteinberg,
@@ -674,7 +663,7 @@ mod tests {
                 1 => image::DynamicImage::from(image::DynamicImage::from(rgb).to_rgba8()),
                 _ => image::DynamicImage::from(image::DynamicImage::from(rgb).to_rgb16()),
             };
-            for space in spaces {
+            for space in avx512::SPACES {
                 let work = Working::load(&img, space.colorspace, 1);
                 for colours in [2, 9, 16, 32] {
                     let palette =

@@ -180,7 +180,6 @@ mod tests {
 
     use super::*;
     use crate::dither::palette::Palette;
-    use crate::dither::space::{Colorspace, Distance, Space};
 
     #[test]
     fn the_lanes_choose_as_the_scalar_functions() {
@@ -189,20 +188,9 @@ mod tests {
             return;
         }
         let mut rng = StdRng::seed_from_u64(12);
-        let spaces = [
-            Space::default(),
-            Space {
-                colorspace: Colorspace::Linear,
-                distance: Distance::Linear,
-            },
-            Space {
-                colorspace: Colorspace::Srgb,
-                distance: Distance::Rgb,
-            },
-        ];
         let mut compared = 0;
         for (n, (width, height)) in [(37, 5), (16, 3), (1, 9), (100, 2)].into_iter().enumerate() {
-            for space in spaces {
+            for space in avx512::SPACES {
                 for colours in [2, 7, 16, 32] {
                     let mut colors: Vec<[u8; 3]> = (0..colours).map(|_| rng.random()).collect();
                     // A colour listed twice: the share along a zero-length step is NaN.
