@@ -1,7 +1,9 @@
 //! Error diffusion sixteen rows at a time, with AVX-512 intrinsics: the vector form of
 //! [`super::diffusion`]'s loop for kernels that reach one column either side and one row down
 //! (Floyd–Steinberg, its 3-tap form, Sierra Lite), palettes of up to
-//! [`LANE_COLORS`] colours and no transparency.
+//! [`LANE_COLORS`] colours and no transparency. Its 16-lane nearest-colour query also serves
+//! [`choose_row`]: plain nearest colour and the ordered methods' two-colour choice, sixteen
+//! pixels at a time.
 //!
 //! Why: one row of error diffusion is a chain in which each pixel's colour choice waits for
 //! the previous pixel's error, and a nearest-colour query is a few dependent table reads and,
@@ -28,14 +30,13 @@ use std::arch::x86_64::*;
 
 use std::sync::atomic::{AtomicU32, AtomicUsize, Ordering};
 
-use super::diffusion::wait_until;
-use super::nearest::NearestSearch;
-use super::nearest::{LANE_COLORS, LaneTables};
+use super::diffusion::{DAMPING, OVERSHOOT, wait_until};
+use super::nearest::{AXIS_BITS, LANE_COLORS, LaneTables, NearestSearch};
 use super::oklab::{INVERSE_CBRT_GUESS, TO_LAB, TO_LMS};
 use super::space::{Pixels, Working};
 
 /// Rows diffused together: the lanes of one register.
-pub(crate) const LANES: usize = 16;
+const LANES: usize = 16;
 /// Columns each lane trails the one above it: row `y + 1` needs row `y`'s error up to `x + 1`.
 const LAG: usize = 2;
 
@@ -98,16 +99,13 @@ struct Band<'a> {
     taps: Taps,
     /// Per colour, the squared error beyond which it is damped (padded with infinity).
     payback: [f32; LANE_COLORS],
-    damping: f32,
-    overshoot: f32,
     width: usize,
     height: usize,
 }
 
 /// Diffuse every row of the image whose pixels are `pixels` (`width × height`, all opaque)
 /// into `out`, on `threads` threads: the same indices as [`super::diffusion`]'s loop with
-/// these taps. `payback` and `damping` are that loop's limits on large errors, `overshoot` its
-/// clamp.
+/// these taps, `payback` that loop's limits on large errors (per colour).
 ///
 /// Bands run as a wavefront, band `b` on thread `b % threads`: a band works on step `t` once
 /// the band above has handed down its last row's error up to column `t + 1`, and reports its
@@ -116,16 +114,12 @@ struct Band<'a> {
 /// `b + 1`'s thread after it.
 ///
 /// Panics unless [`available`], or if the image is too large for 32-bit gather offsets.
-#[allow(clippy::too_many_arguments)]
 pub(crate) fn diffuse(
     tables: &LaneTables,
     pixels: &Pixels,
-    width: usize,
-    height: usize,
+    (width, height): (usize, usize),
     taps: Taps,
     payback: &[f32],
-    damping: f32,
-    overshoot: f32,
     threads: usize,
     out: &mut [u16],
 ) {
@@ -137,8 +131,6 @@ pub(crate) fn diffuse(
         tables,
         taps,
         payback: limits,
-        damping,
-        overshoot,
         width,
         height,
     };
@@ -305,9 +297,6 @@ struct Flow<'a> {
     done: &'a AtomicUsize,
 }
 
-/// Entries of the axis table (as in [`super::nearest`]).
-const AXIS_BITS: u32 = 12;
-
 /// Rows `y0 .. y0 + 16` of the image: `flow.above` holds the error row `y0 − 1` handed down
 /// (zero for the first band), `flow.handed` receives row `y0 + 15`'s, and `skew[t·16 + k]` the
 /// index of lane `k` at step `t`.
@@ -342,11 +331,8 @@ fn band_avx512(band: &Band, pixels: &Pixels, y0: usize, flow: &Flow, skew: &mut 
         band.taps.below[2],
     ]
     .map(|v| _mm512_set1_ps(v));
-    let (low, high) = (
-        _mm512_set1_ps(-band.overshoot),
-        _mm512_set1_ps(1.0 + band.overshoot),
-    );
-    let damping = _mm512_set1_ps(band.damping);
+    let (low, high) = (_mm512_set1_ps(-OVERSHOOT), _mm512_set1_ps(1.0 + OVERSHOOT));
+    let damping = _mm512_set1_ps(DAMPING);
     // The error handed down, by the step it was made at: `s1` the last step's, shifted down one
     // lane (lane 0 takes the row above the band), then the two before.
     let above_at = |x: usize| -> [f32; 3] {

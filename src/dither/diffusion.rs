@@ -151,7 +151,7 @@ impl ErrorDiffusion {
 pub(crate) const OVERSHOOT: f32 = 1.0;
 
 /// The share of an error too large for the palette to pay back that is still handed on.
-const DAMPING: f32 = 0.75;
+pub(crate) const DAMPING: f32 = 0.75;
 
 /// Per palette colour, the squared working-space distance to the nearest other (distinct)
 /// colour: the largest error a mix of that colour with its neighbour needs to carry. An error
@@ -237,12 +237,9 @@ fn diffuse_in_lanes(
     avx512::diffuse(
         &tables,
         work.pixels(),
-        work.width,
-        work.height,
+        (work.width, work.height),
         taps,
         &payback,
-        DAMPING,
-        OVERSHOOT,
         threads,
         out,
     );

@@ -72,7 +72,7 @@ pub struct NearestSearch {
 }
 
 /// Entries of [`Axis`]'s lookup table, as a power of 2: one per 1/4096 of a channel's range.
-const AXIS_BITS: u32 = 12;
+pub(crate) const AXIS_BITS: u32 = 12;
 /// Entries of [`Axis`]'s lookup table.
 const AXIS_STEPS: usize = 1 << AXIS_BITS;
 

@@ -337,8 +337,9 @@ fn nearest_centroid(
 /// Points whose nearest centroids are found together.
 const GROUP: usize = 16;
 /// Up to this many centroids, [`nearest_of_all`] compares every one (a sixteen-point group at
-/// a time, which the compiler vectorises: 5x faster than the lightness-ordered search on 16
-/// centroids); beyond, [`nearest_centroid`]'s search skips most.
+/// a time, which the compiler vectorises; with the histogram's packing, palette generation
+/// on the 4096² photo went from 170–185 to 113–115 ms on one thread, BENCHMARKS.md); beyond,
+/// [`nearest_centroid`]'s search skips most.
 const SCAN_ALL: usize = 32;
 
 /// For each of `group`'s points (at most [`GROUP`]; the rest of the result is 0), the index of
