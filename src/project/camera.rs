@@ -314,6 +314,7 @@ impl Camera {
     /// `normalize`, in their order, written over lanes so the compiler can vectorise across
     /// them (a tracer's 4×4 block of camera rays). `ray` is its one-lane case, so each lane has
     /// `ray`'s bits.
+    #[inline(always)]
     pub fn rays<const N: usize>(&self, x: &[f64; N], y: &[f64; N]) -> [Ray; N] {
         let w = &self.window;
         let (width, height) = (f64::from(self.width), f64::from(self.height));

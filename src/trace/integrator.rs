@@ -61,8 +61,9 @@ impl<R: Real> Integrator<'_, R> {
             return self.plan.background;
         };
         self.shade(&hit, dir_f64, depth, counts, |_, inc, c| {
-            let (ray, t_max) = self.shadow_ray(&hit, inc, None);
-            self.bvh.any_hit(&ray, t_max, &mut c.traversal)
+            let (o, d, t_max) = shadow_segment(&hit, inc);
+            self.bvh
+                .any_hit(&TraceRay::new(o, d), t_max, &mut c.traversal)
         })
     }
 
@@ -132,33 +133,6 @@ impl<R: Real> Integrator<'_, R> {
         }
     }
 
-    /// The shadow ray from `hit` toward a light seen with `inc`, and its length limit.
-    /// `same_direction` is a ray already cast toward the same light, when there is one: a
-    /// directional light's rays all have its direction, so that ray's precomputation is reused.
-    #[inline(always)]
-    fn shadow_ray(
-        &self,
-        hit: &SurfaceHit<R>,
-        inc: &Incidence,
-        same_direction: Option<&TraceRay<R>>,
-    ) -> (TraceRay<R>, R) {
-        match inc.position {
-            Some(pos) => {
-                let (o, d, t_max) = hit.surface.ray_to(R::V::from_dvec3(pos));
-                (TraceRay::new(o, d), t_max)
-            }
-            None => {
-                let l = R::V::from_dvec3(inc.toward);
-                let o = hit.surface.offset_origin(l);
-                let ray = match same_direction {
-                    Some(ray) => ray.from_origin(o),
-                    None => TraceRay::new(o, l),
-                };
-                (ray, R::INFINITY)
-            }
-        }
-    }
-
     /// Σ over lights of visible · I · (Kd·N·L + Ks·(R·V)^ns), casting a shadow ray (asking
     /// `blocked`) only toward lights that deliver something and face the surface.
     fn direct(
@@ -183,6 +157,19 @@ impl<R: Real> Integrator<'_, R> {
             sum += lit_term(m, n, v, &inc, n_dot_l);
         }
         sum
+    }
+}
+
+/// Where the shadow ray from `hit` toward a light seen with `inc` starts, its unit direction
+/// and its length limit (+∞ toward a directional light).
+#[inline(always)]
+fn shadow_segment<R: Real>(hit: &SurfaceHit<R>, inc: &Incidence) -> (R::V, R::V, R) {
+    match inc.position {
+        Some(pos) => hit.surface.ray_to(R::V::from_dvec3(pos)),
+        None => {
+            let l = R::V::from_dvec3(inc.toward);
+            (hit.surface.offset_origin(l), l, R::INFINITY)
+        }
     }
 }
 

@@ -12,27 +12,26 @@
 //!
 //! The arithmetic is the recursion's, term by term and in the same order (the ambient term,
 //! then the lights' terms summed in light order, then mirror, then refraction), through the
-//! shared [`facing_light`], [`lit_term`] and [`Integrator::shadow_ray`], so a pixel's bits and
+//! shared [`facing_light`], [`lit_term`] and [`shadow_segment`], so a pixel's bits and
 //! every ray count are those of [`Integrator::primary`] (tested in `render_tests.rs`).
 
 use arrayvec::ArrayVec;
-use multiversion::multiversion;
 
-use super::{Integrator, facing_light, lit_term};
+use super::{Integrator, facing_light, lit_term, shadow_segment};
 use crate::project::Ray;
-use crate::trace::bvh::PACKET;
-use crate::trace::geom::ray::TraceRay;
+use crate::trace::bvh::{PACKET, RayPacket};
 use crate::trace::real::{Real, Vector};
 use crate::trace::scene::Rgb;
 use crate::trace::stats::RayCounts;
 
-/// The shadow rays of one packet toward one light: the lanes that cast one, the rays and their
-/// limits (the slices [`crate::trace::bvh::Bvh::any_hit_packet`] takes), and the term each lane
+/// The shadow rays of one packet toward one light: the lanes that cast one, the rays (origins
+/// and directions lanes last, for [`RayPacket::new`]) and their limits, and the term each lane
 /// adds when its ray is not blocked.
 #[derive(Debug)]
 struct ShadowPacket<R: Real> {
     lanes: ArrayVec<u8, PACKET>,
-    rays: ArrayVec<TraceRay<R>, PACKET>,
+    origin: [[R; PACKET]; 3],
+    dir: [[R; PACKET]; 3],
     t_max: ArrayVec<R, PACKET>,
     terms: [Rgb; PACKET],
 }
@@ -41,7 +40,8 @@ impl<R: Real> Default for ShadowPacket<R> {
     fn default() -> Self {
         ShadowPacket {
             lanes: ArrayVec::new(),
-            rays: ArrayVec::new(),
+            origin: [[R::ZERO; PACKET]; 3],
+            dir: [[R::ZERO; PACKET]; 3],
             t_max: ArrayVec::new(),
             terms: [Rgb::ZERO; PACKET],
         }
@@ -51,8 +51,21 @@ impl<R: Real> Default for ShadowPacket<R> {
 impl<R: Real> ShadowPacket<R> {
     fn clear(&mut self) {
         self.lanes.clear();
-        self.rays.clear();
         self.t_max.clear();
+    }
+
+    /// Add lane `l`'s ray from `o` in direction `d` up to `t_max`, adding `term` if unblocked.
+    #[inline(always)]
+    fn push(&mut self, l: usize, (o, d, t_max): (R::V, R::V, R), term: Rgb) {
+        let k = self.lanes.len();
+        let (o, d) = (o.to_array(), d.to_array());
+        for a in 0..3 {
+            self.origin[a][k] = o[a];
+            self.dir[a][k] = d[a];
+        }
+        self.terms[k] = term;
+        self.lanes.push(l as u8);
+        self.t_max.push(t_max);
     }
 }
 
@@ -71,7 +84,10 @@ impl<R: Real> Default for PacketScratch<R> {
 
 impl<R: Real> Integrator<'_, R> {
     /// [`Integrator::primary`] for up to [`PACKET`] coherent camera rays at once, colour `l`
-    /// into `out[l]`: the same colours and ray counts.
+    /// into `out[l]`: the same colours and ray counts. Inlined into its caller, which the
+    /// renderer compiles for AVX-512 and AVX2 (`render.rs`), so the passes over the lanes
+    /// are vectorised there.
+    #[inline(always)]
     pub fn primary_packet(
         &self,
         rays: &[Ray],
@@ -79,27 +95,16 @@ impl<R: Real> Integrator<'_, R> {
         scratch: &mut PacketScratch<R>,
         counts: &mut RayCounts,
     ) {
-        primary_packet_dispatched(self, rays, out, scratch, counts);
-    }
-
-    /// [`Integrator::primary_packet`] as written, inlined into each compilation
-    /// [`primary_packet_dispatched`] chooses from.
-    #[inline(always)]
-    fn primary_packet_portable(
-        &self,
-        rays: &[Ray],
-        out: &mut [Rgb],
-        scratch: &mut PacketScratch<R>,
-        counts: &mut RayCounts,
-    ) {
         counts.primary += rays.len() as u64;
-        let mut trace = ArrayVec::<TraceRay<R>, PACKET>::new();
-        for ray in rays {
-            trace.push(TraceRay::new(
-                R::V::from_dvec3(ray.origin),
-                R::V::from_dvec3(ray.dir),
-            ));
+        let (mut origin, mut dir) = ([[R::ZERO; PACKET]; 3], [[R::ZERO; PACKET]; 3]);
+        for (l, ray) in rays.iter().enumerate() {
+            let (o, d) = (ray.origin.to_array(), ray.dir.to_array());
+            for a in 0..3 {
+                origin[a][l] = R::from_f64(o[a]);
+                dir[a][l] = R::from_f64(d[a]);
+            }
         }
+        let trace = RayPacket::new(&origin, &dir, rays.len());
         let hits = self
             .bvh
             .closest_hit_packet(&trace, R::INFINITY, &mut counts.traversal);
@@ -125,23 +130,24 @@ impl<R: Real> Integrator<'_, R> {
                 let Some((inc, n_dot_l)) = facing_light(light, p, n) else {
                     continue;
                 };
-                let (ray, t_max) = self.shadow_ray(hit, &inc, packet.rays.last());
-                packet.terms[packet.lanes.len()] = lit_term(m, n, -d, &inc, n_dot_l);
-                packet.lanes.push(l as u8);
-                packet.rays.push(ray);
-                packet.t_max.push(t_max);
+                packet.push(
+                    l,
+                    shadow_segment(hit, &inc),
+                    lit_term(m, n, -d, &inc, n_dot_l),
+                );
             }
         }
         // The shadow packets, and each lane's unblocked terms summed in light order.
         let mut sums = [Rgb::ZERO; PACKET];
         for packet in shadow.iter() {
-            if packet.rays.is_empty() {
+            if packet.lanes.is_empty() {
                 continue;
             }
-            counts.shadow += packet.rays.len() as u64;
-            let blocked =
-                self.bvh
-                    .any_hit_packet(&packet.rays, &packet.t_max, &mut counts.traversal);
+            counts.shadow += packet.lanes.len() as u64;
+            let rays = RayPacket::new(&packet.origin, &packet.dir, packet.lanes.len());
+            let blocked = self
+                .bvh
+                .any_hit_in_packet(&rays, &packet.t_max, &mut counts.traversal);
             for (k, &l) in packet.lanes.iter().enumerate() {
                 if !blocked[k] {
                     sums[usize::from(l)] += packet.terms[k];
@@ -160,21 +166,4 @@ impl<R: Real> Integrator<'_, R> {
             }
         }
     }
-}
-
-/// The shading passes compiled again for AVX-512 and AVX2 and chosen at run time, as the BVH's
-/// queries are (`bvh/dispatch.rs`): no FMA, so every rounding is the portable code's (the
-/// packet test in `render_tests.rs` compares with the recursion, which is not dispatched).
-#[multiversion(targets(
-    "x86_64+avx512f+avx512bw+avx512vl+avx512dq+avx2+bmi1+bmi2+lzcnt+popcnt",
-    "x86_64+avx2+bmi1+bmi2+lzcnt+popcnt"
-))]
-fn primary_packet_dispatched<R: Real>(
-    integrator: &Integrator<'_, R>,
-    rays: &[Ray],
-    out: &mut [Rgb],
-    scratch: &mut PacketScratch<R>,
-    counts: &mut RayCounts,
-) {
-    integrator.primary_packet_portable(rays, out, scratch, counts);
 }

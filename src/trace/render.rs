@@ -11,6 +11,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
 use arrayvec::ArrayVec;
+use multiversion::multiversion;
 use rayon::prelude::*;
 
 use super::bvh::{Bvh, PACKET};
@@ -308,6 +309,15 @@ fn rgb32(c: Rgb) -> [f32; 3] {
 /// The pixels of `tile` into `out` (see [`Tile::index`]), traced in 4×4 blocks: sample `s` of a
 /// block's pixels is one packet. Each pixel's samples are summed in sample order as [`pixel`]
 /// sums them, so the colours are its bits.
+///
+/// Compiled again for AVX-512 and AVX2 and chosen at run time, with the camera rays and the
+/// shading passes inlined, so their work over a packet's lanes is vectorised. No FMA, so every
+/// rounding is the portable code's (`render_tests.rs` compares with the recursion, which is
+/// not dispatched).
+#[multiversion(targets(
+    "x86_64+avx512f+avx512bw+avx512vl+avx512dq+avx2+bmi1+bmi2+lzcnt+popcnt",
+    "x86_64+avx2+bmi1+bmi2+lzcnt+popcnt"
+))]
 fn tile_in_packets<R: Real>(
     integrator: &Integrator<'_, R>,
     camera: &Camera,
@@ -352,7 +362,8 @@ fn tile_in_packets<R: Real>(
                 }
             }
             for (p, &(i, _, _)) in block.iter().enumerate() {
-                out[i] = rgb32(sums[p] / n as f64);
+                // x / 1 is x: one sample skips the division.
+                out[i] = rgb32(if n > 1 { sums[p] / n as f64 } else { sums[p] });
             }
         }
     }

@@ -5,11 +5,10 @@
 //! The rays are the scene camera's coherent primary rays through the pixel centres, rounded to
 //! f32 (what Embree takes); we cast the same f32 values, converted exactly to the BVH's type.
 
-use arrayvec::ArrayVec;
 use glam::DVec3;
 use rayon::prelude::*;
 
-use super::bvh::{Bvh, PACKET, TraversalCounts};
+use super::bvh::{Bvh, PACKET, RayPacket, TraversalCounts};
 use super::generate::Mesh;
 use super::geom::ray::TraceRay;
 use super::real::{Real, Vector};
@@ -94,13 +93,21 @@ pub fn cast<R: Real>(bvh: &Bvh<R>, rays: &[RayF32], width: usize, casting: Casti
                     let rows = band.len() / width;
                     for y0 in (0..rows).step_by(SIDE) {
                         for x0 in (0..width).step_by(SIDE) {
-                            let mut packet = ArrayVec::<TraceRay<R>, PACKET>::new();
+                            let mut origin = [[R::ZERO; PACKET]; 3];
+                            let mut dir = [[R::ZERO; PACKET]; 3];
+                            let mut n = 0;
                             for y in y0..(y0 + SIDE).min(rows) {
                                 for x in x0..(x0 + SIDE).min(width) {
-                                    packet.push(ray(&band[y * width + x]));
+                                    let r = &band[y * width + x];
+                                    for a in 0..3 {
+                                        origin[a][n] = R::from_f64(f64::from(r[a]));
+                                        dir[a][n] = R::from_f64(f64::from(r[3 + a]));
+                                    }
+                                    n += 1;
                                 }
                             }
-                            for hit in bvh.closest_packet(&packet, R::INFINITY, &mut counts) {
+                            let packet = RayPacket::new(&origin, &dir, n);
+                            for hit in bvh.closest_in_packet(&packet, R::INFINITY, &mut counts) {
                                 add(hit.map(|h| h.1.t));
                             }
                         }

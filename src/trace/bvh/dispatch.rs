@@ -12,7 +12,7 @@
 
 use multiversion::multiversion;
 
-use super::{Bvh, PACKET, PrimitiveHit, TraversalCounts};
+use super::{Bvh, PACKET, PrimitiveHit, RayPacket, TraversalCounts};
 use crate::trace::geom::ray::TraceRay;
 use crate::trace::real::Real;
 
@@ -46,7 +46,7 @@ pub(super) fn any_hit<R: Real>(
 ))]
 pub(super) fn closest_packet<R: Real>(
     bvh: &Bvh<R>,
-    rays: &[TraceRay<R>],
+    rays: &RayPacket<R>,
     t_max: R,
     counts: &mut TraversalCounts,
 ) -> [Option<(usize, PrimitiveHit<R>)>; PACKET] {
@@ -60,7 +60,7 @@ pub(super) fn closest_packet<R: Real>(
 ))]
 pub(super) fn any_hit_packet<R: Real>(
     bvh: &Bvh<R>,
-    rays: &[TraceRay<R>],
+    rays: &RayPacket<R>,
     t_max: &[R],
     counts: &mut TraversalCounts,
 ) -> [bool; PACKET] {

@@ -15,7 +15,7 @@ mod dispatch;
 mod packet;
 mod wide;
 
-pub use packet::PACKET;
+pub use packet::{PACKET, RayPacket};
 
 use arrayvec::ArrayVec;
 

@@ -41,9 +41,18 @@ pub const PACKET: usize = 16;
 /// A bit per lane.
 type Mask = u32;
 
-/// The slab-test constants of every ray of a packet, lanes last.
-struct SlabLanes<R: Real> {
+/// Up to [`PACKET`] rays prepared for traversal together, lanes last: per lane the fields of a
+/// [`TraceRay`] (the slab test's reciprocal direction and entry sides, the watertight test's
+/// permutation and shear).
+///
+/// [`RayPacket::new`] works them out lane by lane from origins and directions, the operations of
+/// [`TraceRay::new`] on whole rows, so a camera packet costs a few vector divisions instead of
+/// sixteen rays' scalar ones and a transposition.
+#[derive(Debug, Clone)]
+pub struct RayPacket<R: Real> {
+    len: usize,
     origin: [[R; PACKET]; 3],
+    dir: [[R; PACKET]; 3],
     inv_dir: [[R; PACKET]; 3],
     /// Per axis and lane: the direction's reciprocal is negative, so the ray enters through the
     /// box's maximum on that axis.
@@ -55,10 +64,65 @@ struct SlabLanes<R: Real> {
     shear: [[R; PACKET]; 3],
 }
 
-impl<R: Real> SlabLanes<R> {
-    fn new(rays: &[TraceRay<R>]) -> SlabLanes<R> {
-        let mut s = SlabLanes {
+impl<R: Real> RayPacket<R> {
+    /// The first `len` lanes of `origin` and unit `dir` (per axis, lanes last) as rays: lane
+    /// `l` holds exactly what [`TraceRay::new`] would compute for it. Lanes past `len` are
+    /// never traced.
+    #[inline(always)]
+    pub fn new(origin: &[[R; PACKET]; 3], dir: &[[R; PACKET]; 3], len: usize) -> RayPacket<R> {
+        assert!(len <= PACKET, "at most {PACKET} rays per packet");
+        let mut p = RayPacket {
+            len,
+            origin: *origin,
+            dir: *dir,
+            inv_dir: [[R::ZERO; PACKET]; 3],
+            neg: [[false; PACKET]; 3],
+            far_scale: R::ONE + R::from_f64(2.0) * gamma::<R>(3),
+            k: [[0; PACKET]; 3],
+            shear: [[R::ZERO; PACKET]; 3],
+        };
+        for ((inv, neg), d) in p.inv_dir.iter_mut().zip(&mut p.neg).zip(dir) {
+            for ((inv, neg), &d) in inv.iter_mut().zip(neg).zip(d) {
+                *inv = R::ONE / d;
+                *neg = *inv < R::ZERO;
+            }
+        }
+        #[allow(clippy::needless_range_loop)] // the lane indexes six rows
+        for l in 0..PACKET {
+            let [x, y, z] = [dir[0][l], dir[1][l], dir[2][l]];
+            let (ax, ay, az) = (x.abs(), y.abs(), z.abs());
+            // TraceRay::new's choice of the largest axis, its ties included.
+            let kz: u32 = if ax > ay {
+                if ax > az { 0 } else { 2 }
+            } else if ay > az {
+                1
+            } else {
+                2
+            };
+            let (kx, ky) = ((kz + 1) % 3, (kz + 2) % 3);
+            let pick = |k: u32| match k {
+                0 => x,
+                1 => y,
+                _ => z,
+            };
+            let (dx, dy, dz) = (pick(kx), pick(ky), pick(kz));
+            p.k[0][l] = kx;
+            p.k[1][l] = ky;
+            p.k[2][l] = kz;
+            p.shear[0][l] = -dx / dz;
+            p.shear[1][l] = -dy / dz;
+            p.shear[2][l] = R::ONE / dz;
+        }
+        p
+    }
+
+    /// The packet of `rays` (at most [`PACKET`]), lane `l` ray `l`.
+    pub fn from_rays(rays: &[TraceRay<R>]) -> RayPacket<R> {
+        assert!(rays.len() <= PACKET, "at most {PACKET} rays per packet");
+        let mut p = RayPacket {
+            len: rays.len(),
             origin: [[R::ZERO; PACKET]; 3],
+            dir: [[R::ZERO; PACKET]; 3],
             inv_dir: [[R::ZERO; PACKET]; 3],
             neg: [[false; PACKET]; 3],
             far_scale: R::ONE + R::from_f64(2.0) * gamma::<R>(3),
@@ -66,17 +130,48 @@ impl<R: Real> SlabLanes<R> {
             shear: [[R::ZERO; PACKET]; 3],
         };
         for (l, ray) in rays.iter().enumerate() {
-            let (o, inv) = (ray.origin.to_array(), ray.inv_dir.to_array());
+            let (o, d, inv) = (
+                ray.origin.to_array(),
+                ray.dir.to_array(),
+                ray.inv_dir.to_array(),
+            );
             let shear = ray.shear.to_array();
             for a in 0..3 {
-                s.origin[a][l] = o[a];
-                s.inv_dir[a][l] = inv[a];
-                s.neg[a][l] = inv[a] < R::ZERO;
-                s.k[a][l] = ray.k[a] as u32;
-                s.shear[a][l] = shear[a];
+                p.origin[a][l] = o[a];
+                p.dir[a][l] = d[a];
+                p.inv_dir[a][l] = inv[a];
+                p.neg[a][l] = inv[a] < R::ZERO;
+                p.k[a][l] = ray.k[a] as u32;
+                p.shear[a][l] = shear[a];
             }
         }
-        s
+        p
+    }
+
+    /// Number of rays.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Whether the packet has no ray.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// Lane `l` as a single ray (for the leaf tests of lanes that reach a leaf alone, and for
+    /// completing a hit).
+    #[inline(always)]
+    pub fn ray(&self, l: usize) -> TraceRay<R> {
+        let v = |rows: &[[R; PACKET]; 3]| R::V::new(rows[0][l], rows[1][l], rows[2][l]);
+        let dir = v(&self.dir);
+        TraceRay {
+            origin: v(&self.origin),
+            dir,
+            inv_dir: v(&self.inv_dir),
+            axis_parallel: dir.to_array().contains(&R::ZERO),
+            k: [0, 1, 2].map(|a| self.k[a][l] as usize),
+            shear: v(&self.shear),
+        }
     }
 
     /// Triangle `i` of a leaf's pack against every lane's ray, each below its `limit`: the
@@ -143,10 +238,34 @@ impl<R: Real> SlabLanes<R> {
     }
 }
 
+/// One value per lane, aligned to a vector register.
+#[derive(Clone, Copy)]
+#[repr(C, align(64))]
+struct Row<R: Real>([R; PACKET]);
+
 /// What a packet traversal does at a leaf.
 trait LeafVisit<R: Real> {
     /// Test `leaf` for the lanes of `mask`, lowering their limits; whether to stop.
     fn visit(&mut self, bvh: &Bvh<R>, leaf: usize, mask: Mask, limit: &mut [R; PACKET]) -> bool;
+}
+
+/// The least of a packet's entry distances, as a tree of pairwise minima (a chain of sixteen
+/// dependent comparisons was a quarter of the traversal's time). The distances are never NaN
+/// (each is +∞ or a slab maximum that starts at 0 and skips NaN), so the order of the
+/// comparisons cannot change the answer.
+#[inline(always)]
+fn lane_min<R: Real>(t: &[R; PACKET]) -> R {
+    let mut v = *t;
+    let mut half = PACKET / 2;
+    while half > 0 {
+        for i in 0..half {
+            if v[i + half] < v[i] {
+                v[i] = v[i + half];
+            }
+        }
+        half /= 2;
+    }
+    v[0]
 }
 
 /// The lowest lane of a non-empty `mask`, removed from it.
@@ -163,8 +282,7 @@ const LANES_PER_TRIANGLE: u32 = 4;
 
 /// Closest hits: each lane's [`Best`], its limit following its best distance.
 struct Closest<'a, R: Real> {
-    rays: &'a [TraceRay<R>],
-    lanes: &'a SlabLanes<R>,
+    lanes: &'a RayPacket<R>,
     best: [Best<R>; PACKET],
 }
 
@@ -191,14 +309,14 @@ impl<R: Real> LeafVisit<R> for Closest<'_, R> {
             let mut m = mask;
             while m != 0 {
                 let l = pop_lane(&mut m);
-                bvh.leaf_closest_spheres(leaf, &self.rays[l], &mut self.best[l]);
+                bvh.leaf_closest_spheres(leaf, &self.lanes.ray(l), &mut self.best[l]);
                 limit[l] = cull_limit(self.best[l].t);
             }
         } else {
             let mut m = mask;
             while m != 0 {
                 let l = pop_lane(&mut m);
-                bvh.leaf_closest(leaf, &self.rays[l], &mut self.best[l]);
+                bvh.leaf_closest(leaf, &self.lanes.ray(l), &mut self.best[l]);
                 limit[l] = cull_limit(self.best[l].t);
             }
         }
@@ -212,8 +330,7 @@ impl<R: Real> LeafVisit<R> for Closest<'_, R> {
 /// drops out of the leaf's remaining ones, as it would leave [`Bvh::leaf_blocks`] (whose lane
 /// test accepts by `t < t_max` alone, as this one does), so the answers are the same.
 struct AnyHit<'a, R: Real> {
-    rays: &'a [TraceRay<R>],
-    lanes: &'a SlabLanes<R>,
+    lanes: &'a RayPacket<R>,
     t_max: &'a [R],
     found: [bool; PACKET],
     open: Mask,
@@ -258,14 +375,14 @@ impl<R: Real> LeafVisit<R> for AnyHit<'_, R> {
             }
             while mask != 0 {
                 let l = pop_lane(&mut mask);
-                if bvh.leaf_spheres_block(leaf, &self.rays[l], self.t_max[l]) {
+                if bvh.leaf_spheres_block(leaf, &self.lanes.ray(l), self.t_max[l]) {
                     self.block(l, limit);
                 }
             }
         } else {
             while mask != 0 {
                 let l = pop_lane(&mut mask);
-                if bvh.leaf_blocks(leaf, &self.rays[l], self.t_max[l]) {
+                if bvh.leaf_blocks(leaf, &self.lanes.ray(l), self.t_max[l]) {
                     self.block(l, limit);
                 }
             }
@@ -283,22 +400,32 @@ impl<R: Real> Bvh<R> {
         t_max: R,
         counts: &mut TraversalCounts,
     ) -> [Option<(usize, PrimitiveHit<R>)>; PACKET] {
+        self.closest_in_packet(&RayPacket::from_rays(rays), t_max, counts)
+    }
+
+    /// [`Bvh::closest_packet`] for a prepared packet (lane `l` answers its ray `l`).
+    pub fn closest_in_packet(
+        &self,
+        rays: &RayPacket<R>,
+        t_max: R,
+        counts: &mut TraversalCounts,
+    ) -> [Option<(usize, PrimitiveHit<R>)>; PACKET] {
         super::dispatch::closest_packet(self, rays, t_max, counts)
     }
 
-    /// [`Bvh::closest_hit`] for each of up to [`PACKET`] rays: [`Bvh::closest_packet`]
+    /// [`Bvh::closest_hit`] for each ray of a prepared packet: [`Bvh::closest_in_packet`]
     /// completed.
     #[inline(always)]
     pub fn closest_hit_packet(
         &self,
-        rays: &[TraceRay<R>],
+        rays: &RayPacket<R>,
         t_max: R,
         counts: &mut TraversalCounts,
     ) -> [Option<SurfaceHit<R>>; PACKET] {
-        let hits = self.closest_packet(rays, t_max, counts);
+        let hits = self.closest_in_packet(rays, t_max, counts);
         let mut out = [None; PACKET];
-        for (l, (ray, hit)) in rays.iter().zip(hits).enumerate() {
-            out[l] = hit.map(|(index, hit)| self.complete(ray, index, &hit));
+        for (l, hit) in hits.into_iter().enumerate().take(rays.len()) {
+            out[l] = hit.map(|(index, hit)| self.complete(&rays.ray(l), index, &hit));
         }
         out
     }
@@ -310,57 +437,58 @@ impl<R: Real> Bvh<R> {
         t_max: &[R],
         counts: &mut TraversalCounts,
     ) -> [bool; PACKET] {
-        super::dispatch::any_hit_packet(self, rays, t_max, counts)
+        self.any_hit_in_packet(&RayPacket::from_rays(rays), t_max, counts)
     }
 
-    /// [`Bvh::closest_packet`] as written, inlined into each compilation `dispatch.rs` chooses
-    /// from.
-    #[inline(always)]
-    pub(super) fn closest_packet_portable(
+    /// [`Bvh::any_hit_packet`] for a prepared packet, ray `l` limited to `t_max[l]` (one limit
+    /// per ray).
+    pub fn any_hit_in_packet(
         &self,
-        rays: &[TraceRay<R>],
-        t_max: R,
-        counts: &mut TraversalCounts,
-    ) -> [Option<(usize, PrimitiveHit<R>)>; PACKET] {
-        let lanes = SlabLanes::new(rays);
-        let mut visit = Closest {
-            rays,
-            lanes: &lanes,
-            best: [Best::new(t_max); PACKET],
-        };
-        self.traverse_packet(
-            rays,
-            &lanes,
-            [cull_limit(t_max); PACKET],
-            counts,
-            &mut visit,
-        );
-        visit.best.map(|b| b.hit())
-    }
-
-    /// [`Bvh::any_hit_packet`] as written, inlined into each compilation `dispatch.rs` chooses
-    /// from.
-    #[inline(always)]
-    pub(super) fn any_hit_packet_portable(
-        &self,
-        rays: &[TraceRay<R>],
+        rays: &RayPacket<R>,
         t_max: &[R],
         counts: &mut TraversalCounts,
     ) -> [bool; PACKET] {
-        assert_eq!(rays.len(), t_max.len(), "one limit per ray");
+        super::dispatch::any_hit_packet(self, rays, t_max, counts)
+    }
+
+    /// [`Bvh::closest_in_packet`] as written, inlined into each compilation `dispatch.rs`
+    /// chooses from.
+    #[inline(always)]
+    pub(super) fn closest_packet_portable(
+        &self,
+        lanes: &RayPacket<R>,
+        t_max: R,
+        counts: &mut TraversalCounts,
+    ) -> [Option<(usize, PrimitiveHit<R>)>; PACKET] {
+        let mut visit = Closest {
+            lanes,
+            best: [Best::new(t_max); PACKET],
+        };
+        self.traverse_packet(lanes, [cull_limit(t_max); PACKET], counts, &mut visit);
+        visit.best.map(|b| b.hit())
+    }
+
+    /// [`Bvh::any_hit_in_packet`] as written, inlined into each compilation `dispatch.rs`
+    /// chooses from.
+    #[inline(always)]
+    pub(super) fn any_hit_packet_portable(
+        &self,
+        lanes: &RayPacket<R>,
+        t_max: &[R],
+        counts: &mut TraversalCounts,
+    ) -> [bool; PACKET] {
+        assert_eq!(lanes.len(), t_max.len(), "one limit per ray");
         let mut limit = [R::NEG_INFINITY; PACKET];
         for (limit, &t) in limit.iter_mut().zip(t_max) {
             *limit = cull_limit(t);
         }
-        let lanes = SlabLanes::new(rays);
         let mut visit = AnyHit {
-            rays,
-            lanes: &lanes,
+            lanes,
             t_max,
             found: [false; PACKET],
-            open: (1 << rays.len()) - 1,
+            open: (1 << lanes.len()) - 1,
         };
-        self.traverse_packet(rays, &lanes, limit, counts, &mut visit);
+        self.traverse_packet(lanes, limit, counts, &mut visit);
         visit.found
     }
 
@@ -372,22 +500,23 @@ impl<R: Real> Bvh<R> {
     #[inline(always)]
     fn traverse_packet(
         &self,
-        rays: &[TraceRay<R>],
-        slab: &SlabLanes<R>,
+        slab: &RayPacket<R>,
         mut limit: [R; PACKET],
         counts: &mut TraversalCounts,
         visit: &mut impl LeafVisit<R>,
     ) {
-        assert!(rays.len() <= PACKET, "at most {PACKET} rays per packet");
-        if self.nodes.is_empty() || rays.is_empty() {
+        if self.nodes.is_empty() || slab.is_empty() {
             return;
         }
-        for l in &mut limit[rays.len()..] {
+        for l in &mut limit[slab.len()..] {
             *l = R::NEG_INFINITY;
         }
-        let mut stack = ArrayVec::<(u32, [R; PACKET]), STACK>::new();
+        // Pending children: their codes, and apart their lanes' entry distances as aligned
+        // rows, so pushing and testing one is a whole-register store and load.
+        let mut codes = ArrayVec::<u32, STACK>::new();
+        let mut entries = ArrayVec::<Row<R>, STACK>::new();
         let mut current = 0usize;
-        let mut mask: Mask = (1 << rays.len()) - 1;
+        let mut mask: Mask = (1 << slab.len()) - 1;
         loop {
             let node = &self.nodes[current];
             counts.node_tests += node.children() * u64::from(mask.count_ones());
@@ -398,30 +527,32 @@ impl<R: Real> Bvh<R> {
                 }
             }
             // The entered children, sorted by the packet's least entry distance, farthest first.
-            let mut entered = [(0u32, R::ZERO, [R::ZERO; PACKET]); W];
+            let mut entered = [(0u32, R::ZERO, 0usize); W];
+            let mut rows = [Row([R::ZERO; PACKET]); W];
             let mut n = 0;
             for (c, &child) in node.child.iter().enumerate() {
                 if child == EMPTY {
                     continue;
                 }
-                let t = slab.child_hits(node, c, &lane_limit);
-                let key = t
-                    .iter()
-                    .fold(R::INFINITY, |m, &t| if t < m { t } else { m });
+                rows[c].0 = slab.child_hits(node, c, &lane_limit);
+                let key = lane_min(&rows[c].0);
                 if key < R::INFINITY {
                     let mut j = n;
                     while j > 0 && entered[j - 1].1 < key {
                         entered[j] = entered[j - 1];
                         j -= 1;
                     }
-                    entered[j] = (child, key, t);
+                    entered[j] = (child, key, c);
                     n += 1;
                 }
             }
             // Cannot overflow: STACK bounds what the tree's depth lets pile up.
-            stack.extend(entered[..n].iter().map(|&(child, _, t)| (child, t)));
+            for &(child, _, c) in &entered[..n] {
+                codes.push(child);
+                entries.push(rows[c]);
+            }
             loop {
-                let Some((code, t_enter)) = stack.pop() else {
+                let (Some(code), Some(Row(t_enter))) = (codes.pop(), entries.pop()) else {
                     return;
                 };
                 let mut active: Mask = 0;

@@ -46,6 +46,73 @@ fn sphere_mesh<R: Real>(n: u32, c: DVec3, r: f64) -> (Mesh, Vec<Primitive<R>>) {
     (mesh, prims)
 }
 
+/// The packet of `rays` built lane-wise from their origins and directions ([`RayPacket::new`],
+/// what the renderer does), rather than from the prepared rays.
+fn lane_wise<R: Real>(rays: &[TraceRay<R>]) -> RayPacket<R> {
+    let (mut origin, mut dir) = ([[R::ZERO; PACKET]; 3], [[R::ZERO; PACKET]; 3]);
+    for (l, ray) in rays.iter().enumerate() {
+        let (o, d) = (ray.origin.to_array(), ray.dir.to_array());
+        for a in 0..3 {
+            origin[a][l] = o[a];
+            dir[a][l] = d[a];
+        }
+    }
+    RayPacket::new(&origin, &dir, rays.len())
+}
+
+/// A lane of a packet built lane-wise is the ray [`TraceRay::new`] prepares, bit for bit:
+/// directions along an axis, with a signed zero, with two or three equal largest components
+/// (the permutation's ties), and random ones.
+#[test]
+fn lane_wise_packets_prepare_what_single_rays_do() {
+    let mut seed = 11;
+    let mut dirs = vec![
+        DVec3::X,
+        -DVec3::Y,
+        DVec3::Z,
+        DVec3::new(-0.0, 0.0, -1.0),
+        DVec3::new(1.0, 1.0, 0.0).normalize(),
+        DVec3::new(0.0, -1.0, 1.0).normalize(),
+        DVec3::new(-1.0, 0.0, 1.0).normalize(),
+        DVec3::splat(-1.0).normalize(),
+    ];
+    while dirs.len() < PACKET {
+        dirs.push((DVec3::new(rng(&mut seed), rng(&mut seed), rng(&mut seed)) - 0.5).normalize());
+    }
+    fn check<R: Real>(dirs: &[DVec3]) {
+        let rays: Vec<TraceRay<R>> = dirs
+            .iter()
+            .enumerate()
+            .map(|(l, &d)| {
+                TraceRay::new(
+                    R::V::from_dvec3(DVec3::new(l as f64, -0.5, 2.0)),
+                    R::V::from_dvec3(d),
+                )
+            })
+            .collect();
+        let packet = lane_wise(&rays);
+        assert_eq!(packet.len(), rays.len());
+        for (l, ray) in rays.iter().enumerate() {
+            let got = packet.ray(l);
+            assert_eq!(got.k, ray.k, "lane {l}");
+            assert_eq!(got.axis_parallel, ray.axis_parallel, "lane {l}");
+            for (g, w) in [
+                (got.origin, ray.origin),
+                (got.dir, ray.dir),
+                (got.inv_dir, ray.inv_dir),
+                (got.shear, ray.shear),
+            ] {
+                let (g, w) = (g.to_array(), w.to_array());
+                for a in 0..3 {
+                    assert_eq!(g[a].to_f64().to_bits(), w[a].to_f64().to_bits(), "lane {l}");
+                }
+            }
+        }
+    }
+    check::<f32>(&dirs);
+    check::<f64>(&dirs);
+}
+
 /// Cast `rays` in packets of `size` (the last one partial) both ways, assert every answer is the
 /// same, and return (closest hits, shadow rays blocked within `shadow_t`).
 fn same_as_single<R: Real>(
@@ -58,7 +125,7 @@ fn same_as_single<R: Real>(
     let mut counts = TraversalCounts::default();
     for (p, packet) in rays.chunks(size).enumerate() {
         let got = bvh.closest_packet(packet, R::INFINITY, &mut counts);
-        let full = bvh.closest_hit_packet(packet, R::INFINITY, &mut counts);
+        let full = bvh.closest_hit_packet(&lane_wise(packet), R::INFINITY, &mut counts);
         // Per-lane limits: some lanes shorter than others.
         let limits: Vec<R> = (0..packet.len())
             .map(|l| R::from_f64(shadow_t * (1.0 + (l % 3) as f64)))
@@ -235,7 +302,7 @@ fn lane_slab_test_is_the_node_test_per_ray() {
         glam::Vec3::ZERO,
         glam::Vec3::new(-0.0, 0.0, 1.0),
     ));
-    let slab = SlabLanes::new(&rays);
+    let slab = RayPacket::from_rays(&rays);
     let mut checked = 0;
     for node in bvh.nodes.iter().take(50) {
         for limit in [f32::INFINITY, 7.0] {

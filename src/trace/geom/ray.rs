@@ -45,12 +45,4 @@ impl<R: Real> TraceRay<R> {
             shear: R::V::new(-d[kx] / dz, -d[ky] / dz, R::ONE / dz),
         }
     }
-
-    /// The same direction from `origin`: every precomputed field depends on the direction
-    /// alone, so this is [`TraceRay::new`]`(origin, self.dir)` without its divisions (the
-    /// shadow rays of a packet toward one directional light share their direction).
-    #[inline(always)]
-    pub fn from_origin(&self, origin: R::V) -> TraceRay<R> {
-        TraceRay { origin, ..*self }
-    }
 }
