@@ -268,6 +268,16 @@ fn lane_min<R: Real>(t: &[R; PACKET]) -> R {
     v[0]
 }
 
+/// The lanes whose distance is finite (a hit below its limit).
+#[inline(always)]
+fn finite_lanes<R: Real>(t: &[R; PACKET]) -> Mask {
+    let mut m: Mask = 0;
+    for (l, &t) in t.iter().enumerate() {
+        m |= Mask::from(t < R::INFINITY) << l;
+    }
+    m
+}
+
 /// The lowest lane of a non-empty `mask`, removed from it.
 #[inline(always)]
 fn pop_lane(mask: &mut Mask) -> usize {
@@ -290,26 +300,38 @@ impl<R: Real> LeafVisit<R> for Closest<'_, R> {
     #[inline(always)]
     fn visit(&mut self, bvh: &Bvh<R>, leaf: usize, mask: Mask, limit: &mut [R; PACKET]) -> bool {
         if mask.count_ones() >= LANES_PER_TRIANGLE {
-            let first = bvh.leaves[leaf].first as usize;
-            for i in 0..usize::from(bvh.leaves[leaf].triangles) {
-                let mut below = [R::NEG_INFINITY; PACKET];
-                for (l, (below, best)) in below.iter_mut().zip(&self.best).enumerate() {
-                    if mask >> l & 1 != 0 {
-                        *below = best.limit();
-                    }
+            let lf = &bvh.leaves[leaf];
+            let first = lf.first as usize;
+            // Each lane's limit to test with, kept up to date as lanes find hits; only lanes
+            // that hit a triangle are offered it (a miss is +∞, which never wins).
+            let mut below = [R::NEG_INFINITY; PACKET];
+            for (l, (below, best)) in below.iter_mut().zip(&self.best).enumerate() {
+                if mask >> l & 1 != 0 {
+                    *below = best.limit();
                 }
+            }
+            let mut changed: Mask = 0;
+            for i in 0..usize::from(lf.triangles) {
                 let hits = self.lanes.triangle(&bvh.packs[leaf], i, &below);
-                let mut m = mask;
+                let mut m = finite_lanes(&hits.t) & mask;
+                changed |= m;
                 while m != 0 {
                     let l = pop_lane(&mut m);
                     let b = [hits.b[0][l], hits.b[1][l], hits.b[2][l]];
                     self.best[l].offer(first + i, hits.t[l], Some(b));
+                    below[l] = self.best[l].limit();
                 }
             }
-            let mut m = mask;
-            while m != 0 {
-                let l = pop_lane(&mut m);
-                bvh.leaf_closest_spheres(leaf, &self.lanes.ray(l), &mut self.best[l]);
+            if lf.spheres > 0 {
+                let mut m = mask;
+                while m != 0 {
+                    let l = pop_lane(&mut m);
+                    bvh.leaf_closest_spheres(leaf, &self.lanes.ray(l), &mut self.best[l]);
+                }
+                changed = mask;
+            }
+            while changed != 0 {
+                let l = pop_lane(&mut changed);
                 limit[l] = cull_limit(self.best[l].t);
             }
         } else {
@@ -356,27 +378,30 @@ impl<R: Real> LeafVisit<R> for AnyHit<'_, R> {
         limit: &mut [R; PACKET],
     ) -> bool {
         if mask.count_ones() >= LANES_PER_TRIANGLE {
-            for i in 0..usize::from(bvh.leaves[leaf].triangles) {
-                let mut below = [R::NEG_INFINITY; PACKET];
-                let mut m = mask;
-                while m != 0 {
-                    let l = pop_lane(&mut m);
-                    below[l] = self.t_max[l];
-                }
-                let hits = self.lanes.triangle(&bvh.packs[leaf], i, &below);
-                let mut m = mask;
-                while m != 0 {
-                    let l = pop_lane(&mut m);
-                    if hits.t[l] < self.t_max[l] {
-                        self.block(l, limit);
-                        mask &= !(1 << l);
-                    }
+            let lf = &bvh.leaves[leaf];
+            let mut below = [R::NEG_INFINITY; PACKET];
+            for (l, (below, &t)) in below.iter_mut().zip(self.t_max).enumerate() {
+                if mask >> l & 1 != 0 {
+                    *below = t;
                 }
             }
-            while mask != 0 {
-                let l = pop_lane(&mut mask);
-                if bvh.leaf_spheres_block(leaf, &self.lanes.ray(l), self.t_max[l]) {
+            for i in 0..usize::from(lf.triangles) {
+                let hits = self.lanes.triangle(&bvh.packs[leaf], i, &below);
+                // A finite distance is below the lane's limit (the test's `t < t_max`).
+                let mut m = finite_lanes(&hits.t) & mask;
+                while m != 0 {
+                    let l = pop_lane(&mut m);
                     self.block(l, limit);
+                    below[l] = R::NEG_INFINITY;
+                    mask &= !(1 << l);
+                }
+            }
+            if lf.spheres > 0 {
+                while mask != 0 {
+                    let l = pop_lane(&mut mask);
+                    if bvh.leaf_spheres_block(leaf, &self.lanes.ray(l), self.t_max[l]) {
+                        self.block(l, limit);
+                    }
                 }
             }
         } else {
