@@ -339,15 +339,27 @@ impl Camera {
                     let [x, y, z] = [dir[0][i], dir[1][i], dir[2][i]];
                     *inv_len = 1.0 / (x * x + y * y + z * z).sqrt();
                 }
-                std::array::from_fn(|i| Ray {
+                // Loops rather than `array::from_fn`, which is not inlined into a caller
+                // compiled for wider vectors.
+                let mut out = [Ray {
                     origin: self.eye,
-                    dir: DVec3::new(dir[0][i], dir[1][i], dir[2][i]) * inv_len[i],
-                })
+                    dir: DVec3::ZERO,
+                }; N];
+                for (i, ray) in out.iter_mut().enumerate() {
+                    ray.dir = DVec3::new(dir[0][i], dir[1][i], dir[2][i]) * inv_len[i];
+                }
+                out
             }
-            Rays::Parallel { dir, .. } => std::array::from_fn(|i| Ray {
-                origin: self.eye + u * su[i] + v * sv[i],
-                dir,
-            }),
+            Rays::Parallel { dir, .. } => {
+                let mut out = [Ray {
+                    origin: self.eye,
+                    dir,
+                }; N];
+                for (i, ray) in out.iter_mut().enumerate() {
+                    ray.origin = self.eye + u * su[i] + v * sv[i];
+                }
+                out
+            }
         }
     }
 

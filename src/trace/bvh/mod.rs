@@ -340,7 +340,8 @@ impl<R: Real> Bvh<R> {
     fn leaf_closest(&self, leaf: usize, ray: &TraceRay<R>, best: &mut Best<R>) {
         let (first, hits) = self.leaf_triangles(leaf, ray, best.limit());
         for l in 0..MAX_LEAF {
-            best.offer(first + l, hits.t[l], Some(hits.b.map(|b| b[l])));
+            let b = [hits.b[0][l], hits.b[1][l], hits.b[2][l]];
+            best.offer(first + l, hits.t[l], Some(b));
         }
         self.leaf_closest_spheres(leaf, ray, best);
     }

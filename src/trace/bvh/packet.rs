@@ -169,7 +169,11 @@ impl<R: Real> RayPacket<R> {
             dir,
             inv_dir: v(&self.inv_dir),
             axis_parallel: dir.to_array().contains(&R::ZERO),
-            k: [0, 1, 2].map(|a| self.k[a][l] as usize),
+            k: [
+                self.k[0][l] as usize,
+                self.k[1][l] as usize,
+                self.k[2][l] as usize,
+            ],
             shear: v(&self.shear),
         }
     }
@@ -490,7 +494,11 @@ impl<R: Real> Bvh<R> {
             best: [Best::new(t_max); PACKET],
         };
         self.traverse_packet(lanes, [cull_limit(t_max); PACKET], counts, &mut visit);
-        visit.best.map(|b| b.hit())
+        let mut out = [None; PACKET];
+        for (out, best) in out.iter_mut().zip(&visit.best) {
+            *out = best.hit();
+        }
+        out
     }
 
     /// [`Bvh::any_hit_in_packet`] as written, inlined into each compilation `dispatch.rs`
