@@ -249,6 +249,11 @@ struct Row<R: Real>([R; PACKET]);
 
 /// What a packet traversal does at a leaf.
 trait LeafVisit<R: Real> {
+    /// Whether children are visited nearest first: closest hits lower their limits sooner
+    /// (and cull more) that way; a shadow ray stops at any blocker, so any order serves and the
+    /// sorting, whose branches the packet's keys make unpredictable, is skipped.
+    const NEAREST_FIRST: bool;
+
     /// Test `leaf` for the lanes of `mask`, lowering their limits; whether to stop.
     fn visit(&mut self, bvh: &Bvh<R>, leaf: usize, mask: Mask, limit: &mut [R; PACKET]) -> bool;
 }
@@ -301,6 +306,8 @@ struct Closest<'a, R: Real> {
 }
 
 impl<R: Real> LeafVisit<R> for Closest<'_, R> {
+    const NEAREST_FIRST: bool = true;
+
     #[inline(always)]
     fn visit(&mut self, bvh: &Bvh<R>, leaf: usize, mask: Mask, limit: &mut [R; PACKET]) -> bool {
         if mask.count_ones() >= LANES_PER_TRIANGLE {
@@ -373,6 +380,8 @@ impl<R: Real> AnyHit<'_, R> {
 }
 
 impl<R: Real> LeafVisit<R> for AnyHit<'_, R> {
+    const NEAREST_FIRST: bool = false;
+
     #[inline(always)]
     fn visit(
         &mut self,
@@ -531,12 +540,12 @@ impl<R: Real> Bvh<R> {
     /// lane enters it within its limit, with every lane's entry distance; when popped, the lanes
     /// still active are those whose entry is within their (possibly lowered) limit.
     #[inline(always)]
-    fn traverse_packet(
+    fn traverse_packet<V: LeafVisit<R>>(
         &self,
         slab: &RayPacket<R>,
         mut limit: [R; PACKET],
         counts: &mut TraversalCounts,
-        visit: &mut impl LeafVisit<R>,
+        visit: &mut V,
     ) {
         if self.nodes.is_empty() || slab.is_empty() {
             return;
@@ -559,7 +568,8 @@ impl<R: Real> Bvh<R> {
                     lane_limit[l] = limit[l];
                 }
             }
-            // The entered children, sorted by the packet's least entry distance, farthest first.
+            // The entered children; for [`LeafVisit::NEAREST_FIRST`] sorted by the packet's least
+            // entry distance, farthest first (popped nearest first).
             let mut entered = [(0u32, R::ZERO, 0usize); W];
             let mut rows = [Row([R::ZERO; PACKET]); W];
             let mut n = 0;
@@ -568,6 +578,13 @@ impl<R: Real> Bvh<R> {
                     continue;
                 }
                 rows[c].0 = slab.child_hits(node, c, &lane_limit);
+                if !V::NEAREST_FIRST {
+                    if finite_lanes(&rows[c].0) != 0 {
+                        entered[n] = (child, R::ZERO, c);
+                        n += 1;
+                    }
+                    continue;
+                }
                 let key = lane_min(&rows[c].0);
                 if key < R::INFINITY {
                     let mut j = n;
