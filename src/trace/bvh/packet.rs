@@ -70,17 +70,9 @@ impl<R: Real> RayPacket<R> {
     /// never traced.
     #[inline(always)]
     pub fn new(origin: &[[R; PACKET]; 3], dir: &[[R; PACKET]; 3], len: usize) -> RayPacket<R> {
-        assert!(len <= PACKET, "at most {PACKET} rays per packet");
-        let mut p = RayPacket {
-            len,
-            origin: *origin,
-            dir: *dir,
-            inv_dir: [[R::ZERO; PACKET]; 3],
-            neg: [[false; PACKET]; 3],
-            far_scale: R::ONE + R::from_f64(2.0) * gamma::<R>(3),
-            k: [[0; PACKET]; 3],
-            shear: [[R::ZERO; PACKET]; 3],
-        };
+        let mut p = RayPacket::blank(len);
+        p.origin = *origin;
+        p.dir = *dir;
         for ((inv, neg), d) in p.inv_dir.iter_mut().zip(&mut p.neg).zip(dir) {
             for ((inv, neg), &d) in inv.iter_mut().zip(neg).zip(d) {
                 *inv = R::ONE / d;
@@ -118,17 +110,7 @@ impl<R: Real> RayPacket<R> {
 
     /// The packet of `rays` (at most [`PACKET`]), lane `l` ray `l`.
     pub fn from_rays(rays: &[TraceRay<R>]) -> RayPacket<R> {
-        assert!(rays.len() <= PACKET, "at most {PACKET} rays per packet");
-        let mut p = RayPacket {
-            len: rays.len(),
-            origin: [[R::ZERO; PACKET]; 3],
-            dir: [[R::ZERO; PACKET]; 3],
-            inv_dir: [[R::ZERO; PACKET]; 3],
-            neg: [[false; PACKET]; 3],
-            far_scale: R::ONE + R::from_f64(2.0) * gamma::<R>(3),
-            k: [[0; PACKET]; 3],
-            shear: [[R::ZERO; PACKET]; 3],
-        };
+        let mut p = RayPacket::blank(rays.len());
         for (l, ray) in rays.iter().enumerate() {
             let (o, d, inv) = (
                 ray.origin.to_array(),
@@ -146,6 +128,22 @@ impl<R: Real> RayPacket<R> {
             }
         }
         p
+    }
+
+    /// `len` rays with every field zero, to be filled in.
+    #[inline(always)]
+    fn blank(len: usize) -> RayPacket<R> {
+        assert!(len <= PACKET, "at most {PACKET} rays per packet");
+        RayPacket {
+            len,
+            origin: [[R::ZERO; PACKET]; 3],
+            dir: [[R::ZERO; PACKET]; 3],
+            inv_dir: [[R::ZERO; PACKET]; 3],
+            neg: [[false; PACKET]; 3],
+            far_scale: R::ONE + R::from_f64(2.0) * gamma::<R>(3),
+            k: [[0; PACKET]; 3],
+            shear: [[R::ZERO; PACKET]; 3],
+        }
     }
 
     /// Number of rays.
