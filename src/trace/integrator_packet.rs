@@ -147,7 +147,7 @@ impl<R: Real> Integrator<'_, R> {
             let rays = RayPacket::new(&packet.origin, &packet.dir, packet.lanes.len());
             let blocked = self
                 .bvh
-                .any_hit_in_packet(&rays, &packet.t_max, &mut counts.traversal);
+                .any_hit_packet(&rays, &packet.t_max, &mut counts.traversal);
             for (k, &l) in packet.lanes.iter().enumerate() {
                 if !blocked[k] {
                     sums[usize::from(l)] += packet.terms[k];

@@ -107,7 +107,7 @@ pub fn cast<R: Real>(bvh: &Bvh<R>, rays: &[RayF32], width: usize, casting: Casti
                                 }
                             }
                             let packet = RayPacket::new(&origin, &dir, n);
-                            for hit in bvh.closest_in_packet(&packet, R::INFINITY, &mut counts) {
+                            for hit in bvh.closest_packet(&packet, R::INFINITY, &mut counts) {
                                 add(hit.map(|h| h.1.t));
                             }
                         }

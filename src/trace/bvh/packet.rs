@@ -428,19 +428,9 @@ impl<R: Real> LeafVisit<R> for AnyHit<'_, R> {
 }
 
 impl<R: Real> Bvh<R> {
-    /// [`Bvh::closest`] for each of up to [`PACKET`] rays (lane `l` answers `rays[l]`; lanes
-    /// past `rays.len()` are `None`): the same primitive and distance as one ray at a time.
+    /// [`Bvh::closest`] for each ray of a packet (lane `l` answers its ray `l`; lanes past
+    /// `rays.len()` are `None`): the same primitive and distance as one ray at a time.
     pub fn closest_packet(
-        &self,
-        rays: &[TraceRay<R>],
-        t_max: R,
-        counts: &mut TraversalCounts,
-    ) -> [Option<(usize, PrimitiveHit<R>)>; PACKET] {
-        self.closest_in_packet(&RayPacket::from_rays(rays), t_max, counts)
-    }
-
-    /// [`Bvh::closest_packet`] for a prepared packet (lane `l` answers its ray `l`).
-    pub fn closest_in_packet(
         &self,
         rays: &RayPacket<R>,
         t_max: R,
@@ -449,8 +439,7 @@ impl<R: Real> Bvh<R> {
         super::dispatch::closest_packet(self, rays, t_max, counts)
     }
 
-    /// [`Bvh::closest_hit`] for each ray of a prepared packet: [`Bvh::closest_in_packet`]
-    /// completed.
+    /// [`Bvh::closest_hit`] for each ray of a packet: [`Bvh::closest_packet`] completed.
     #[inline(always)]
     pub fn closest_hit_packet(
         &self,
@@ -458,7 +447,7 @@ impl<R: Real> Bvh<R> {
         t_max: R,
         counts: &mut TraversalCounts,
     ) -> [Option<SurfaceHit<R>>; PACKET] {
-        let hits = self.closest_in_packet(rays, t_max, counts);
+        let hits = self.closest_packet(rays, t_max, counts);
         let mut out = [None; PACKET];
         for (l, hit) in hits.into_iter().enumerate().take(rays.len()) {
             out[l] = hit.map(|(index, hit)| self.complete(&rays.ray(l), index, &hit));
@@ -466,19 +455,9 @@ impl<R: Real> Bvh<R> {
         out
     }
 
-    /// [`Bvh::any_hit`] for each of up to [`PACKET`] rays, ray `l` limited to `t_max[l]`.
+    /// [`Bvh::any_hit`] for each ray of a packet, ray `l` limited to `t_max[l]` (one limit per
+    /// ray).
     pub fn any_hit_packet(
-        &self,
-        rays: &[TraceRay<R>],
-        t_max: &[R],
-        counts: &mut TraversalCounts,
-    ) -> [bool; PACKET] {
-        self.any_hit_in_packet(&RayPacket::from_rays(rays), t_max, counts)
-    }
-
-    /// [`Bvh::any_hit_packet`] for a prepared packet, ray `l` limited to `t_max[l]` (one limit
-    /// per ray).
-    pub fn any_hit_in_packet(
         &self,
         rays: &RayPacket<R>,
         t_max: &[R],
@@ -487,7 +466,7 @@ impl<R: Real> Bvh<R> {
         super::dispatch::any_hit_packet(self, rays, t_max, counts)
     }
 
-    /// [`Bvh::closest_in_packet`] as written, inlined into each compilation `dispatch.rs`
+    /// [`Bvh::closest_packet`] as written, inlined into each compilation `dispatch.rs`
     /// chooses from.
     #[inline(always)]
     pub(super) fn closest_packet_portable(
@@ -508,7 +487,7 @@ impl<R: Real> Bvh<R> {
         out
     }
 
-    /// [`Bvh::any_hit_in_packet`] as written, inlined into each compilation `dispatch.rs`
+    /// [`Bvh::any_hit_packet`] as written, inlined into each compilation `dispatch.rs`
     /// chooses from.
     #[inline(always)]
     pub(super) fn any_hit_packet_portable(

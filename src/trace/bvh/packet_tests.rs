@@ -124,13 +124,13 @@ fn same_as_single<R: Real>(
     let (mut hits, mut blocked) = (0, 0);
     let mut counts = TraversalCounts::default();
     for (p, packet) in rays.chunks(size).enumerate() {
-        let got = bvh.closest_packet(packet, R::INFINITY, &mut counts);
+        let got = bvh.closest_packet(&RayPacket::from_rays(packet), R::INFINITY, &mut counts);
         let full = bvh.closest_hit_packet(&lane_wise(packet), R::INFINITY, &mut counts);
         // Per-lane limits: some lanes shorter than others.
         let limits: Vec<R> = (0..packet.len())
             .map(|l| R::from_f64(shadow_t * (1.0 + (l % 3) as f64)))
             .collect();
-        let shadow = bvh.any_hit_packet(packet, &limits, &mut counts);
+        let shadow = bvh.any_hit_packet(&RayPacket::from_rays(packet), &limits, &mut counts);
         for (l, ray) in packet.iter().enumerate() {
             let want = bvh.closest(ray, R::INFINITY, &mut counts);
             assert_eq!(got[l], want, "packet {p} lane {l}: {ray:?}");
@@ -279,7 +279,7 @@ fn equal_distances_go_to_the_lowest_index() {
         }
     }
     let mut counts = TraversalCounts::default();
-    let got = bvh.closest_packet(&rays, f32::INFINITY, &mut counts);
+    let got = bvh.closest_packet(&RayPacket::from_rays(&rays), f32::INFINITY, &mut counts);
     for (l, ray) in rays.iter().enumerate() {
         let single = bvh.closest(ray, f32::INFINITY, &mut counts).unwrap();
         assert_eq!(single.0, lowest, "ray {l}");
