@@ -53,6 +53,28 @@ impl Ray {
     }
 }
 
+/// `N` rays lanes last (`origin[axis][lane]`, `dir[axis][lane]`): what [`Camera::rays`]
+/// returns.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RayRows<const N: usize> {
+    /// The origins.
+    pub origin: [[f64; N]; 3],
+    /// The unit directions.
+    pub dir: [[f64; N]; 3],
+}
+
+impl<const N: usize> RayRows<N> {
+    /// Lane `i` as a ray.
+    #[inline(always)]
+    pub fn ray(&self, i: usize) -> Ray {
+        let lane = |rows: &[[f64; N]; 3]| DVec3::new(rows[0][i], rows[1][i], rows[2][i]);
+        Ray {
+            origin: lane(&self.origin),
+            dir: lane(&self.dir),
+        }
+    }
+}
+
 /// Where the camera looks.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum View {
@@ -306,16 +328,16 @@ impl Camera {
     /// The eye ray through continuous pixel position (`x`, `y`); `(i + 0.5, j + 0.5)` is the
     /// centre of column `i`, row `j` (row 0 at the top).
     pub fn ray(&self, x: f64, y: f64) -> Ray {
-        self.rays(&[x], &[y])[0]
+        self.rays(&[x], &[y]).ray(0)
     }
 
     /// [`Camera::ray`] through `N` positions at once, (`x[i]`, `y[i]`) into lane `i`: the
     /// operations of [`pixel_to_plane`](Self::pixel_to_plane), the frame's `to_world` and
     /// `normalize`, in their order, written over lanes so the compiler can vectorise across
-    /// them (a tracer's 4×4 block of camera rays). `ray` is its one-lane case, so each lane has
-    /// `ray`'s bits.
+    /// them (a tracer's 4×4 block of camera rays), and returned lanes last as the tracer's
+    /// packets want them. `ray` is its one-lane case, so each lane has `ray`'s bits.
     #[inline(always)]
-    pub fn rays<const N: usize>(&self, x: &[f64; N], y: &[f64; N]) -> [Ray; N] {
+    pub fn rays<const N: usize>(&self, x: &[f64; N], y: &[f64; N]) -> RayRows<N> {
         let w = &self.window;
         let (width, height) = (f64::from(self.width), f64::from(self.height));
         let (plane_w, plane_h) = (w.width(), w.height());
@@ -326,41 +348,38 @@ impl Camera {
             sv[i] = w.top - plane_h * (y[i] / height);
         }
         let Frame { u, v, w: back, .. } = self.frame;
+        let mut out = RayRows {
+            origin: [[0.0; N]; 3],
+            dir: [[0.0; N]; 3],
+        };
         match self.rays {
             Rays::Perspective { d } => {
-                let mut dir = [[0.0; N]; 3];
-                for (a, dir) in dir.iter_mut().enumerate() {
+                for a in 0..3 {
+                    out.origin[a] = [self.eye[a]; N];
                     for i in 0..N {
-                        dir[i] = u[a] * su[i] + v[a] * sv[i] + back[a] * -d;
+                        out.dir[a][i] = u[a] * su[i] + v[a] * sv[i] + back[a] * -d;
                     }
                 }
-                let mut inv_len = [0.0; N];
-                for (i, inv_len) in inv_len.iter_mut().enumerate() {
+                // `normalize`: times the reciprocal of the length.
+                let dir = &mut out.dir;
+                for i in 0..N {
                     let [x, y, z] = [dir[0][i], dir[1][i], dir[2][i]];
-                    *inv_len = 1.0 / (x * x + y * y + z * z).sqrt();
+                    let inv_len = 1.0 / (x * x + y * y + z * z).sqrt();
+                    for row in dir.iter_mut() {
+                        row[i] *= inv_len;
+                    }
                 }
-                // Loops rather than `array::from_fn`, which is not inlined into a caller
-                // compiled for wider vectors.
-                let mut out = [Ray {
-                    origin: self.eye,
-                    dir: DVec3::ZERO,
-                }; N];
-                for (i, ray) in out.iter_mut().enumerate() {
-                    ray.dir = DVec3::new(dir[0][i], dir[1][i], dir[2][i]) * inv_len[i];
-                }
-                out
             }
             Rays::Parallel { dir, .. } => {
-                let mut out = [Ray {
-                    origin: self.eye,
-                    dir,
-                }; N];
-                for (i, ray) in out.iter_mut().enumerate() {
-                    ray.origin = self.eye + u * su[i] + v * sv[i];
+                for a in 0..3 {
+                    out.dir[a] = [dir[a]; N];
+                    for i in 0..N {
+                        out.origin[a][i] = self.eye[a] + u[a] * su[i] + v[a] * sv[i];
+                    }
                 }
-                out
             }
         }
+        out
     }
 
     /// Where `p` lands in the image. See [`Projected`].

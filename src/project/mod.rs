@@ -26,7 +26,7 @@ mod window;
 mod wire;
 
 pub use axonometric::Axonometric;
-pub use camera::{Camera, CameraSpec, Projected, Projection, Ray, View};
+pub use camera::{Camera, CameraSpec, Projected, Projection, Ray, RayRows, View};
 pub use draw::{Canvas, LINE_WIDTH_PX, SHEET_VIEWS, classical_views, sheet};
 pub use error::CameraError;
 pub use frame::{Frame, Handedness};

@@ -27,6 +27,7 @@ use super::light::{Incidence, PreparedLight};
 use super::plan::{MaterialPlan, Plan};
 use super::real::{Real, Vector};
 use super::scene::Rgb;
+use super::spawn::SurfacePoint;
 use super::stats::RayCounts;
 
 #[path = "integrator_packet.rs"]
@@ -61,7 +62,7 @@ impl<R: Real> Integrator<'_, R> {
             return self.plan.background;
         };
         self.shade(&hit, dir_f64, depth, counts, |_, inc, c| {
-            let (o, d, t_max) = shadow_segment(&hit, inc);
+            let (o, d, t_max) = shadow_segment(&hit.surface, inc);
             self.bvh
                 .any_hit(&TraceRay::new(o, d), t_max, &mut c.traversal)
         })
@@ -160,15 +161,15 @@ impl<R: Real> Integrator<'_, R> {
     }
 }
 
-/// Where the shadow ray from `hit` toward a light seen with `inc` starts, its unit direction
-/// and its length limit (+∞ toward a directional light).
+/// Where the shadow ray from `surface` toward a light seen with `inc` starts, its unit
+/// direction and its length limit (+∞ toward a directional light).
 #[inline(always)]
-fn shadow_segment<R: Real>(hit: &SurfaceHit<R>, inc: &Incidence) -> (R::V, R::V, R) {
+fn shadow_segment<R: Real>(surface: &SurfacePoint<R>, inc: &Incidence) -> (R::V, R::V, R) {
     match inc.position {
-        Some(pos) => hit.surface.ray_to(R::V::from_dvec3(pos)),
+        Some(pos) => surface.ray_to(R::V::from_dvec3(pos)),
         None => {
             let l = R::V::from_dvec3(inc.toward);
-            (hit.surface.offset_origin(l), l, R::INFINITY)
+            (surface.offset_origin(l), l, R::INFINITY)
         }
     }
 }

@@ -16,12 +16,15 @@
 //! every ray count are those of [`Integrator::primary`] (tested in `render_tests.rs`).
 
 use arrayvec::ArrayVec;
+use glam::DVec3;
 
 use super::{Integrator, facing_light, lit_term, shadow_segment};
-use crate::project::Ray;
+use crate::project::RayRows;
 use crate::trace::bvh::{PACKET, RayPacket};
+use crate::trace::lanes::{self, Rows};
 use crate::trace::real::{Real, Vector};
 use crate::trace::scene::Rgb;
+use crate::trace::spawn::offset_origins;
 use crate::trace::stats::RayCounts;
 
 /// The shadow rays of one packet toward one light: the lanes that cast one, the rays (origins
@@ -83,58 +86,95 @@ impl<R: Real> Default for PacketScratch<R> {
 }
 
 impl<R: Real> Integrator<'_, R> {
-    /// [`Integrator::primary`] for up to [`PACKET`] coherent camera rays at once, colour `l`
-    /// into `out[l]`: the same colours and ray counts. Inlined into its caller, which the
+    /// [`Integrator::primary`] for the first `len` lanes of `rays` (coherent camera rays) at
+    /// once, colour `l` into `out[l]`: the same colours and ray counts. Inlined into its caller, which the
     /// renderer compiles for AVX-512 and AVX2 (`render.rs`), so the passes over the lanes
     /// are vectorised there.
     #[inline(always)]
     pub fn primary_packet(
         &self,
-        rays: &[Ray],
+        rays: &RayRows<PACKET>,
+        len: usize,
         out: &mut [Rgb],
         scratch: &mut PacketScratch<R>,
         counts: &mut RayCounts,
     ) {
-        counts.primary += rays.len() as u64;
-        let (mut origin, mut dir) = ([[R::ZERO; PACKET]; 3], [[R::ZERO; PACKET]; 3]);
-        for (l, ray) in rays.iter().enumerate() {
-            let (o, d) = (ray.origin.to_array(), ray.dir.to_array());
-            for a in 0..3 {
-                origin[a][l] = R::from_f64(o[a]);
-                dir[a][l] = R::from_f64(d[a]);
-            }
-        }
-        let trace = RayPacket::new(&origin, &dir, rays.len());
+        counts.primary += len as u64;
+        let dir = &rays.dir;
+        let trace = RayPacket::new(&lanes::from_f64(&rays.origin), &lanes::from_f64(dir), len);
         let hits = self
             .bvh
             .closest_hit_packet(&trace, R::INFINITY, &mut counts.traversal);
+        let n = facing_normals(&hits.surface.shading, dir);
+        // Pass 1: background or ambient terms; the lit lanes.
+        let materials = &self.plan.materials;
+        let mut lit = 0u32;
+        for (l, out) in out.iter_mut().enumerate().take(len) {
+            if hits.mask >> l & 1 == 0 {
+                *out = self.plan.background;
+                continue;
+            }
+            let m = &materials[hits.material[l] as usize];
+            *out = m.ambient.unwrap_or(Rgb::ZERO);
+            lit |= u32::from(m.lit) << l;
+        }
+        // Per light, the lit lanes' terms and shadow rays.
         let lights = &self.plan.lights;
         let shadow = &mut scratch.shadow;
         shadow.resize_with(lights.len(), ShadowPacket::default);
-        shadow.iter_mut().for_each(ShadowPacket::clear);
-        // Pass 1: ambient terms, and per light the lanes' terms and shadow rays.
-        let mut lit = [false; PACKET];
-        for (l, (hit, &Ray { dir: d, .. })) in hits.iter().zip(rays).enumerate() {
-            let Some(hit) = hit else {
-                out[l] = self.plan.background;
-                continue;
-            };
-            let (m, n) = self.facing(hit, d);
-            out[l] = m.ambient.unwrap_or(Rgb::ZERO);
-            if !m.lit {
-                continue;
-            }
-            lit[l] = true;
-            let p = hit.surface.p.to_dvec3();
-            for (light, packet) in lights.iter().zip(shadow.iter_mut()) {
-                let Some((inc, n_dot_l)) = facing_light(light, p, n) else {
+        let p = lanes::to_f64(&hits.surface.p);
+        for (light, packet) in lights.iter().zip(shadow.iter_mut()) {
+            packet.clear();
+            let uniform = if light.is_uniform() {
+                // One incidence for every lane, and every shadow ray's origin at once.
+                let Some(inc) = light.incidence(DVec3::ZERO) else {
                     continue;
                 };
-                packet.push(
-                    l,
-                    shadow_segment(hit, &inc),
-                    lit_term(m, n, -d, &inc, n_dot_l),
+                let toward = R::V::from_dvec3(inc.toward).to_array();
+                let w = [
+                    [toward[0]; PACKET],
+                    [toward[1]; PACKET],
+                    [toward[2]; PACKET],
+                ];
+                let origins = offset_origins(&hits.surface, &w);
+                let n_dot_l = lanes::dot(
+                    &n,
+                    &[
+                        [inc.toward.x; PACKET],
+                        [inc.toward.y; PACKET],
+                        [inc.toward.z; PACKET],
+                    ],
                 );
+                Some((inc, origins, n_dot_l))
+            } else {
+                None
+            };
+            let mut m = lit;
+            while m != 0 {
+                let l = m.trailing_zeros() as usize;
+                m &= m - 1;
+                let material = &materials[hits.material[l] as usize];
+                let (nl, v) = (lanes::lane(&n, l), -lanes::lane(dir, l));
+                match &uniform {
+                    Some((inc, origins, n_dot_l)) => {
+                        if n_dot_l[l] > 0.0 {
+                            let ray = (
+                                lanes::lane(origins, l),
+                                R::V::from_dvec3(inc.toward),
+                                R::INFINITY,
+                            );
+                            packet.push(l, ray, lit_term(material, nl, v, inc, n_dot_l[l]));
+                        }
+                    }
+                    None => {
+                        let Some((inc, n_dot_l)) = facing_light(light, lanes::lane(&p, l), nl)
+                        else {
+                            continue;
+                        };
+                        let ray = shadow_segment(&hits.surface.point(l), &inc);
+                        packet.push(l, ray, lit_term(material, nl, v, &inc, n_dot_l));
+                    }
+                }
             }
         }
         // The shadow packets, and each lane's unblocked terms summed in light order.
@@ -155,15 +195,35 @@ impl<R: Real> Integrator<'_, R> {
             }
         }
         // Pass 2: the direct sums, then the secondary rays one by one.
-        for (l, (hit, &Ray { dir: d, .. })) in hits.iter().zip(rays).enumerate() {
-            let Some(hit) = hit else { continue };
-            if lit[l] {
+        let mut m = hits.mask;
+        while m != 0 {
+            let l = m.trailing_zeros() as usize;
+            m &= m - 1;
+            if lit >> l & 1 != 0 {
                 out[l] += sums[l];
             }
             if self.plan.max_depth > 0 {
-                let (m, n) = self.facing(hit, d);
-                self.add_secondary(&mut out[l], hit, m, n, d, 0, counts);
+                let hit = hits.get(l).expect("a lane of the mask has a hit");
+                let material = &materials[hit.material as usize];
+                let (nl, d) = (lanes::lane(&n, l), lanes::lane(dir, l));
+                self.add_secondary(&mut out[l], &hit, material, nl, d, 0, counts);
             }
         }
     }
+}
+
+/// Per lane, the shading normal `shading` turned to face against the unit direction `d`, as
+/// [`Integrator::facing`] turns it.
+#[inline(always)]
+fn facing_normals<R: Real>(shading: &Rows<R, PACKET>, d: &Rows<f64, PACKET>) -> Rows<f64, PACKET> {
+    let mut n = lanes::to_f64(shading);
+    let toward = lanes::dot(&n, d);
+    for row in &mut n {
+        for (c, &t) in row.iter_mut().zip(&toward) {
+            if t > 0.0 {
+                *c = -*c;
+            }
+        }
+    }
+    n
 }

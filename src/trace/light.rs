@@ -98,6 +98,12 @@ impl PreparedLight {
         }
     }
 
+    /// Whether [`PreparedLight::incidence`] is the same at every point (a directional light),
+    /// so one answer serves a whole packet of hits.
+    pub fn is_uniform(&self) -> bool {
+        matches!(self, PreparedLight::Directional { .. })
+    }
+
     /// What the light delivers at `p`, or `None` when it delivers nothing (outside a spot cone,
     /// a black light, or `p` at the light's position): then no shadow ray is needed.
     #[inline(always)]

@@ -12,6 +12,7 @@ pub mod geom;
 #[cfg(test)]
 mod hard_cases;
 pub mod integrator;
+pub mod lanes;
 pub mod light;
 pub mod merge;
 pub mod parse;

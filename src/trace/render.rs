@@ -356,7 +356,7 @@ fn tile_in_packets<R: Real>(
                     ys[p] = f64::from(y) + dy;
                 }
                 let rays = camera.rays(&xs, &ys);
-                integrator.primary_packet(&rays[..block.len()], &mut colors, packet, counts);
+                integrator.primary_packet(&rays, block.len(), &mut colors, packet, counts);
                 for (sum, &c) in sums.iter_mut().zip(&colors[..block.len()]) {
                     *sum += c;
                 }

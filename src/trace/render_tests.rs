@@ -410,8 +410,9 @@ fn any_split_and_thread_count_reassembles_the_whole_render_exactly() {
 }
 
 /// Packets (camera rays in 4×4 blocks, their shadow rays per light) against one ray at a time:
-/// the same pixels bit for bit and the same rays of every kind, with a point and a directional
-/// light, mirror and glass, a triangle floor, several samples per pixel,
+/// the same pixels bit for bit and the same rays of every kind, with a point, a spot and a
+/// directional light, mirror and glass, a flat triangle floor and a smooth-shaded (vertex
+/// normal) wall, several samples per pixel,
 /// a region whose blocks are not aligned with the image's, and both precisions.
 #[test]
 fn packets_render_what_single_rays_render() {
@@ -458,9 +459,29 @@ fn packets_render_what_single_rays_render() {
             material: matte,
         });
     }
+    // A wall behind, bent by its vertex normals (one of them pointing away from the winding's
+    // side, so the geometric normal flips toward the interpolated ones).
+    for v in [(-5.0, -1.0, 12.0), (5.0, -1.0, 12.0), (0.0, 4.0, 12.0)] {
+        s.vertices.push(DVec3::from(v));
+    }
+    for n in [(0.3, 0.2, -1.0), (-0.3, 0.1, -1.0), (0.0, -0.4, 1.0)] {
+        s.normals.push(DVec3::from(n).normalize());
+    }
+    s.triangles.push(crate::trace::scene::Triangle {
+        vertices: [4, 5, 6],
+        normals: Some([0, 1, 2]),
+        material: matte,
+    });
     s.lights.push(Light::Point {
         color: Rgb::splat(15.0),
         position: DVec3::new(2.0, 4.0, 1.0),
+    });
+    s.lights.push(Light::Spot {
+        color: Rgb::splat(30.0),
+        position: DVec3::new(-1.0, 3.0, 2.0),
+        direction: DVec3::new(0.2, -1.0, 1.0),
+        inner_deg: 15.0,
+        outer_deg: 30.0,
     });
     s.lights.push(Light::Directional {
         color: Rgb::splat(0.6),

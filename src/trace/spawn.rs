@@ -8,6 +8,8 @@
 //! a light at a finite distance stop a small *fraction* short of it ([`SHADOW_EPSILON`]), which is
 //! scale-free.
 
+use super::geom::SurfaceRows;
+use super::lanes::{self, Rows};
 use super::real::{Real, Vector};
 
 pub use super::real::gamma;
@@ -65,10 +67,104 @@ impl<R: Real> SurfacePoint<R> {
     }
 }
 
+/// [`SurfacePoint::offset_origin`] for `N` points at once (lane `l`: the point of `surface` and
+/// the direction of `w` in that lane), with its operations lane by lane, so each lane has its
+/// bits.
+#[inline(always)]
+pub fn offset_origins<R: Real, const N: usize>(
+    surface: &SurfaceRows<R, N>,
+    w: &Rows<R, N>,
+) -> Rows<R, N> {
+    let mut abs_normal = surface.normal;
+    for row in &mut abs_normal {
+        for c in row {
+            *c = c.abs();
+        }
+    }
+    let d = lanes::dot(&abs_normal, &surface.error);
+    let side = lanes::dot(w, &surface.normal);
+    let mut out = [[R::ZERO; N]; 3];
+    for (a, out) in out.iter_mut().enumerate() {
+        for (l, out) in out.iter_mut().enumerate() {
+            let mut offset = surface.normal[a][l] * d[l];
+            if side[l] < R::ZERO {
+                offset = -offset;
+            }
+            let po = surface.p[a][l] + offset;
+            *out = if offset > R::ZERO {
+                po.next_up()
+            } else if offset < R::ZERO {
+                po.next_down()
+            } else {
+                po
+            };
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use glam::{DVec3, Vec3};
+    use rand::{Rng, SeedableRng, rngs::StdRng};
+
+    /// [`offset_origins`] lane by lane against [`SurfacePoint::offset_origin`], bit for bit:
+    /// random points, bounds and normals (with zero components and zero bounds, where a
+    /// coordinate stays put), directions on either side.
+    fn lanes_match_scalar<R: Real>() {
+        const N: usize = 16;
+        let mut rng = StdRng::seed_from_u64(11);
+        let v = |rng: &mut StdRng| DVec3::new(rng.random(), rng.random(), rng.random()) - 0.5;
+        for round in 0..300 {
+            let zero = [[R::ZERO; N]; 3];
+            let mut rows = SurfaceRows {
+                p: zero,
+                error: zero,
+                normal: zero,
+                shading: zero,
+            };
+            let mut w = zero;
+            let mut points = Vec::new();
+            for l in 0..N {
+                let mut normal = v(&mut rng).normalize();
+                if (round + l) % 5 == 0 {
+                    normal = DVec3::new(normal.x, 0.0, -normal.z).normalize();
+                }
+                let error = if (round + l) % 7 == 0 {
+                    DVec3::ZERO
+                } else {
+                    v(&mut rng).abs() * 1e-6
+                };
+                let sp = SurfacePoint::<R> {
+                    p: R::V::from_dvec3(v(&mut rng) * [1e-4, 1.0, 1e4][l % 3]),
+                    error: R::V::from_dvec3(error),
+                    normal: R::V::from_dvec3(normal),
+                };
+                let dir = R::V::from_dvec3(v(&mut rng));
+                lanes::set_lane(&mut rows.p, l, sp.p);
+                lanes::set_lane(&mut rows.error, l, sp.error);
+                lanes::set_lane(&mut rows.normal, l, sp.normal);
+                lanes::set_lane(&mut w, l, dir);
+                points.push((sp, dir));
+            }
+            let got = offset_origins(&rows, &w);
+            for (l, (sp, dir)) in points.iter().enumerate() {
+                let bits = |v: R::V| v.to_array().map(|c| c.to_f64().to_bits());
+                assert_eq!(
+                    bits(lanes::lane(&got, l)),
+                    bits(sp.offset_origin(*dir)),
+                    "lane {l}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn lane_offsets_have_the_scalar_bits() {
+        lanes_match_scalar::<f32>();
+        lanes_match_scalar::<f64>();
+    }
 
     #[test]
     fn offset_moves_to_the_leaving_side_and_past_the_bound() {

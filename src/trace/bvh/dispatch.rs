@@ -12,7 +12,7 @@
 
 use multiversion::multiversion;
 
-use super::{Bvh, PACKET, PrimitiveHit, RayPacket, TraversalCounts};
+use super::{Best, Bvh, PACKET, PrimitiveHit, RayPacket, TraversalCounts};
 use crate::trace::geom::ray::TraceRay;
 use crate::trace::real::Real;
 
@@ -49,7 +49,7 @@ pub(super) fn closest_packet<R: Real>(
     rays: &RayPacket<R>,
     t_max: R,
     counts: &mut TraversalCounts,
-) -> [Option<(usize, PrimitiveHit<R>)>; PACKET] {
+) -> [Best<R>; PACKET] {
     bvh.closest_packet_portable(rays, t_max, counts)
 }
 

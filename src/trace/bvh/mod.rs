@@ -13,9 +13,11 @@
 mod build;
 mod dispatch;
 mod packet;
+mod packet_hits;
 mod wide;
 
 pub use packet::{PACKET, RayPacket};
+pub use packet_hits::PacketHits;
 
 use arrayvec::ArrayVec;
 

@@ -30,7 +30,6 @@ use arrayvec::ArrayVec;
 use super::build::MAX_LEAF;
 use super::wide::{EMPTY, LEAF, W, WideNode};
 use super::{Best, Bvh, PrimitiveHit, STACK, TraversalCounts, cull_limit};
-use crate::trace::geom::SurfaceHit;
 use crate::trace::geom::ray::TraceRay;
 use crate::trace::geom::triangle::{LaneHits, TriangleLanes, sheared_lanes};
 use crate::trace::real::{Real, Vector, gamma};
@@ -436,21 +435,10 @@ impl<R: Real> Bvh<R> {
         t_max: R,
         counts: &mut TraversalCounts,
     ) -> [Option<(usize, PrimitiveHit<R>)>; PACKET] {
-        super::dispatch::closest_packet(self, rays, t_max, counts)
-    }
-
-    /// [`Bvh::closest_hit`] for each ray of a packet: [`Bvh::closest_packet`] completed.
-    #[inline(always)]
-    pub fn closest_hit_packet(
-        &self,
-        rays: &RayPacket<R>,
-        t_max: R,
-        counts: &mut TraversalCounts,
-    ) -> [Option<SurfaceHit<R>>; PACKET] {
-        let hits = self.closest_packet(rays, t_max, counts);
+        let best = super::dispatch::closest_packet(self, rays, t_max, counts);
         let mut out = [None; PACKET];
-        for (l, hit) in hits.into_iter().enumerate().take(rays.len()) {
-            out[l] = hit.map(|(index, hit)| self.complete(&rays.ray(l), index, &hit));
+        for (out, best) in out.iter_mut().zip(&best) {
+            *out = best.hit();
         }
         out
     }
@@ -474,17 +462,13 @@ impl<R: Real> Bvh<R> {
         lanes: &RayPacket<R>,
         t_max: R,
         counts: &mut TraversalCounts,
-    ) -> [Option<(usize, PrimitiveHit<R>)>; PACKET] {
+    ) -> [Best<R>; PACKET] {
         let mut visit = Closest {
             lanes,
             best: [Best::new(t_max); PACKET],
         };
         self.traverse_packet(lanes, [cull_limit(t_max); PACKET], counts, &mut visit);
-        let mut out = [None; PACKET];
-        for (out, best) in out.iter_mut().zip(&visit.best) {
-            *out = best.hit();
-        }
-        out
+        visit.best
     }
 
     /// [`Bvh::any_hit_packet`] as written, inlined into each compilation `dispatch.rs`

@@ -134,7 +134,7 @@ fn same_as_single<R: Real>(
         for (l, ray) in packet.iter().enumerate() {
             let want = bvh.closest(ray, R::INFINITY, &mut counts);
             assert_eq!(got[l], want, "packet {p} lane {l}: {ray:?}");
-            assert_eq!(full[l], bvh.closest_hit(ray, R::INFINITY, &mut counts));
+            assert_eq!(full.get(l), bvh.closest_hit(ray, R::INFINITY, &mut counts));
             let b = bvh.any_hit(ray, limits[l], &mut counts);
             assert_eq!(shadow[l], b, "packet {p} lane {l} shadow: {ray:?}");
             hits += want.is_some() as usize;

@@ -10,6 +10,7 @@ pub mod ray;
 pub mod sphere;
 pub mod triangle;
 
+use super::lanes::{self, Rows};
 use super::real::Real;
 use super::scene::MaterialId;
 use super::spawn::SurfacePoint;
@@ -27,4 +28,39 @@ pub struct SurfaceHit<R: Real> {
     pub shading_normal: R::V,
     /// The primitive's material.
     pub material: MaterialId,
+}
+
+/// The [`SurfaceHit`] fields of `N` hits but the distance and material, lanes last: what the
+/// packet path completes and shades a packet's hits from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SurfaceRows<R: Real, const N: usize> {
+    /// [`SurfacePoint::p`] per lane.
+    pub p: Rows<R, N>,
+    /// [`SurfacePoint::error`] per lane.
+    pub error: Rows<R, N>,
+    /// [`SurfacePoint::normal`] per lane.
+    pub normal: Rows<R, N>,
+    /// [`SurfaceHit::shading_normal`] per lane.
+    pub shading: Rows<R, N>,
+}
+
+impl<R: Real, const N: usize> SurfaceRows<R, N> {
+    /// Lane `l`'s surface point.
+    #[inline(always)]
+    pub fn point(&self, l: usize) -> SurfacePoint<R> {
+        SurfacePoint {
+            p: lanes::lane(&self.p, l),
+            error: lanes::lane(&self.error, l),
+            normal: lanes::lane(&self.normal, l),
+        }
+    }
+
+    /// Store `hit`'s surface into lane `l`.
+    #[inline(always)]
+    pub fn set(&mut self, l: usize, hit: &SurfaceHit<R>) {
+        lanes::set_lane(&mut self.p, l, hit.surface.p);
+        lanes::set_lane(&mut self.error, l, hit.surface.error);
+        lanes::set_lane(&mut self.normal, l, hit.surface.normal);
+        lanes::set_lane(&mut self.shading, l, hit.shading_normal);
+    }
 }

@@ -6,8 +6,9 @@
 //! only beyond a conservative bound on its rounding error, so a ray leaving a triangle cannot
 //! re-hit it.
 
-use super::SurfaceHit;
 use super::ray::TraceRay;
+use super::{SurfaceHit, SurfaceRows};
+use crate::trace::lanes::{self, Rows};
 use crate::trace::real::{Real, Vector, gamma};
 use crate::trace::scene::MaterialId;
 use crate::trace::spawn::SurfacePoint;
@@ -81,6 +82,76 @@ impl<R: Real> TriangleGeom<R> {
             material: self.material,
         }
     }
+}
+
+/// [`TriangleGeom::complete`] for `N` hits at once, lane `l` a hit at barycentrics `b[·][l]` of
+/// the triangle with vertices `p[·][·][l]` and vertex normals `n[·][·][l]`: every operation of
+/// the scalar completion, in its order, so each lane has its bits. A triangle without vertex
+/// normals is passed with all of them zero: their interpolation is then zero, which the scalar
+/// completion also answers with the geometric normal.
+#[inline(always)]
+#[allow(clippy::needless_range_loop)] // a lane indexes a dozen rows at once
+pub fn complete_lanes<R: Real, const N: usize>(
+    p: &TriangleLanes<R, N>,
+    n: &TriangleLanes<R, N>,
+    b: &Rows<R, N>,
+) -> SurfaceRows<R, N> {
+    let zero = [[R::ZERO; N]; 3];
+    let mut s = SurfaceRows {
+        p: zero,
+        error: zero,
+        normal: zero,
+        shading: zero,
+    };
+    let g = gamma::<R>(7);
+    let mut interpolated = zero;
+    for a in 0..3 {
+        for l in 0..N {
+            let w = [
+                b[0][l] * p[0][a][l],
+                b[1][l] * p[1][a][l],
+                b[2][l] * p[2][a][l],
+            ];
+            s.p[a][l] = w[0] + w[1] + w[2];
+            s.error[a][l] = g * (w[0].abs() + w[1].abs() + w[2].abs());
+            interpolated[a][l] = b[0][l] * n[0][a][l] + b[1][l] * n[1][a][l] + b[2][l] * n[2][a][l];
+        }
+    }
+    // The winding's normal: (p1 − p0) × (p2 − p0), normalised as glam does (times 1/length).
+    for l in 0..N {
+        let mut e1 = [R::ZERO; 3];
+        let mut e2 = [R::ZERO; 3];
+        for a in 0..3 {
+            e1[a] = p[1][a][l] - p[0][a][l];
+            e2[a] = p[2][a][l] - p[0][a][l];
+        }
+        s.normal[0][l] = e1[1] * e2[2] - e2[1] * e1[2];
+        s.normal[1][l] = e1[2] * e2[0] - e2[2] * e1[0];
+        s.normal[2][l] = e1[0] * e2[1] - e2[0] * e1[1];
+    }
+    let length2 = lanes::dot(&s.normal, &s.normal);
+    let interpolated2 = lanes::dot(&interpolated, &interpolated);
+    for l in 0..N {
+        let recip = R::ONE / length2[l].sqrt();
+        let recip_shading = R::ONE / interpolated2[l].sqrt();
+        for a in 0..3 {
+            s.normal[a][l] = s.normal[a][l] * recip;
+            s.shading[a][l] = interpolated[a][l] * recip_shading;
+        }
+    }
+    let agree = lanes::dot(&s.normal, &s.shading);
+    for l in 0..N {
+        let smooth = interpolated2[l] > R::ZERO;
+        let flip = smooth && agree[l] < R::ZERO;
+        for a in 0..3 {
+            if !smooth {
+                s.shading[a][l] = s.normal[a][l];
+            } else if flip {
+                s.normal[a][l] = -s.normal[a][l];
+            }
+        }
+    }
+    s
 }
 
 /// `N` triangles' vertices stored lanes last: `p[vertex][axis][lane]`, so one ray is tested
@@ -210,6 +281,81 @@ pub fn sheared_lanes<R: Real, const N: usize>(
 mod tests {
     use super::*;
     use glam::DVec3;
+    use rand::{Rng, SeedableRng, rngs::StdRng};
+
+    /// Lane `l` of [`complete_lanes`] against [`TriangleGeom::complete`], bit for bit, over
+    /// random triangles with and without vertex normals (normals that disagree with the
+    /// winding, and normals that cancel to zero, included).
+    fn lanes_match_scalar<R: Real>() {
+        const N: usize = 16;
+        let mut rng = StdRng::seed_from_u64(7);
+        let v = |rng: &mut StdRng, scale: f64| {
+            R::V::from_dvec3(
+                DVec3::new(rng.random(), rng.random(), rng.random()) * scale - scale / 2.0,
+            )
+        };
+        for round in 0..200 {
+            let zero = [[R::ZERO; N]; 3];
+            let (mut p, mut n, mut b) = ([zero; 3], [zero; 3], zero);
+            let mut tris = Vec::new();
+            for l in 0..N {
+                let scale = [1e-3, 1.0, 1e4][l % 3];
+                let pos = [v(&mut rng, scale), v(&mut rng, scale), v(&mut rng, scale)];
+                let normals = match (round + l) % 4 {
+                    0 => None,
+                    1 => {
+                        let a = v(&mut rng, 2.0);
+                        Some([a, -a, a])
+                    }
+                    _ => Some([v(&mut rng, 2.0), v(&mut rng, 2.0), v(&mut rng, 2.0)]),
+                };
+                let (b1, b2): (f64, f64) = (rng.random(), rng.random());
+                let (b1, b2) = if b1 + b2 > 1.0 {
+                    (1.0 - b1, 1.0 - b2)
+                } else {
+                    (b1, b2)
+                };
+                let bary = [R::from_f64(1.0 - b1 - b2), R::from_f64(b1), R::from_f64(b2)];
+                for k in 0..3 {
+                    lanes::set_lane(&mut p[k], l, pos[k]);
+                    if let Some(normals) = normals {
+                        lanes::set_lane(&mut n[k], l, normals[k]);
+                    }
+                    b[k][l] = bary[k];
+                }
+                tris.push((
+                    TriangleGeom {
+                        p: pos,
+                        n: normals,
+                        material: 0,
+                    },
+                    bary,
+                ));
+            }
+            let rows = complete_lanes(&p, &n, &b);
+            for (l, (tri, bary)) in tris.iter().enumerate() {
+                let want = tri.complete(&TriangleHit {
+                    t: R::ONE,
+                    b: *bary,
+                });
+                let bits = |v: R::V| v.to_array().map(|c| c.to_f64().to_bits());
+                let got = rows.point(l);
+                assert_eq!(bits(got.p), bits(want.surface.p), "round {round} lane {l}");
+                assert_eq!(bits(got.error), bits(want.surface.error));
+                assert_eq!(bits(got.normal), bits(want.surface.normal));
+                assert_eq!(
+                    bits(lanes::lane(&rows.shading, l)),
+                    bits(want.shading_normal)
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn lane_completion_has_the_scalar_bits() {
+        lanes_match_scalar::<f32>();
+        lanes_match_scalar::<f64>();
+    }
 
     fn tri(p0: [f64; 3], p1: [f64; 3], p2: [f64; 3]) -> TriangleGeom<f64> {
         TriangleGeom {

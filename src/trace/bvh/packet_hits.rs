@@ -1,0 +1,110 @@
+//! A packet's closest hits, completed lanes last.
+//!
+//! Why: completing sixteen hits one [`SurfaceHit`] at a time (two normalisations each, with
+//! their square roots and divisions) and handing the shading passes an array of them cost more
+//! than a tenth of a shaded render. Here the packet's triangles are gathered into rows and
+//! completed by [`complete_lanes`] in one pass, and the shading passes read the rows.
+
+use super::{Best, Bvh, PACKET, Primitive, RayPacket, TraversalCounts};
+use crate::trace::geom::triangle::complete_lanes;
+use crate::trace::geom::{SurfaceHit, SurfaceRows};
+use crate::trace::lanes::{self, Rows};
+use crate::trace::real::Real;
+use crate::trace::scene::MaterialId;
+
+/// The closest hits of a packet's rays: lane `l` answers ray `l` with the bits of
+/// [`Bvh::closest_hit`] for that ray alone.
+#[derive(Debug, Clone, Copy)]
+pub struct PacketHits<R: Real> {
+    /// Bit `l` is set when ray `l` hit something; the other fields of lane `l` mean nothing
+    /// otherwise.
+    pub mask: u32,
+    /// The hits' distances.
+    pub t: [R; PACKET],
+    /// The hits' points, error bounds and normals.
+    pub surface: SurfaceRows<R, PACKET>,
+    /// The hits' materials.
+    pub material: [MaterialId; PACKET],
+}
+
+impl<R: Real> PacketHits<R> {
+    /// Lane `l`'s hit, if its ray hit something.
+    #[inline(always)]
+    pub fn get(&self, l: usize) -> Option<SurfaceHit<R>> {
+        (self.mask >> l & 1 != 0).then(|| SurfaceHit {
+            t: self.t[l],
+            surface: self.surface.point(l),
+            shading_normal: lanes::lane(&self.surface.shading, l),
+            material: self.material[l],
+        })
+    }
+}
+
+impl<R: Real> Bvh<R> {
+    /// [`Bvh::closest_hit`] for each ray of a packet: [`Bvh::closest_packet`] completed. Inlined
+    /// into its caller, the renderer's vectorised tile loop.
+    #[inline(always)]
+    pub fn closest_hit_packet(
+        &self,
+        rays: &RayPacket<R>,
+        t_max: R,
+        counts: &mut TraversalCounts,
+    ) -> PacketHits<R> {
+        let best = super::dispatch::closest_packet(self, rays, t_max, counts);
+        self.complete_packet(rays, &best)
+    }
+
+    /// Complete the packet's hits `best`: triangles lane-wise, spheres one by one.
+    #[inline(always)]
+    fn complete_packet(&self, rays: &RayPacket<R>, best: &[Best<R>; PACKET]) -> PacketHits<R> {
+        let zero: Rows<R, PACKET> = [[R::ZERO; PACKET]; 3];
+        let (mut p, mut n, mut b) = ([zero; 3], [zero; 3], zero);
+        let mut out = PacketHits {
+            mask: 0,
+            t: [R::INFINITY; PACKET],
+            surface: SurfaceRows {
+                p: zero,
+                error: zero,
+                normal: zero,
+                shading: zero,
+            },
+            material: [0; PACKET],
+        };
+        let mut spheres = 0u32;
+        for (l, best) in best.iter().enumerate().take(rays.len()) {
+            let Some((index, bary)) = best.hit else {
+                continue;
+            };
+            out.mask |= 1 << l;
+            out.t[l] = best.t;
+            match (&self.primitives[index], bary) {
+                (Primitive::Triangle(tri), Some(bary)) => {
+                    for v in 0..3 {
+                        lanes::set_lane(&mut p[v], l, tri.p[v]);
+                        if let Some(normals) = &tri.n {
+                            lanes::set_lane(&mut n[v], l, normals[v]);
+                        }
+                        b[v][l] = bary[v];
+                    }
+                    out.material[l] = tri.material;
+                }
+                (Primitive::Sphere(_), _) => spheres |= 1 << l,
+                (Primitive::Triangle(_), None) => unreachable!("triangle hits carry barycentrics"),
+            }
+        }
+        // Lanes without a triangle are all zero: their results are ignored or overwritten.
+        out.surface = complete_lanes(&p, &n, &b);
+        while spheres != 0 {
+            let l = spheres.trailing_zeros() as usize;
+            spheres &= spheres - 1;
+            let (index, _) = best[l].hit.expect("a sphere lane has a hit");
+            if let Primitive::Sphere(s) = &self.primitives[index] {
+                let ray = rays.ray(l);
+                let hit = s.complete(ray.origin, ray.dir, best[l].t);
+                out.surface.set(l, &hit);
+                out.material[l] = s.material;
+            }
+        }
+        out
+    }
+}
