@@ -33,8 +33,6 @@ use super::stats::RayCounts;
 #[path = "integrator_packet.rs"]
 mod packet;
 
-pub use packet::PacketScratch;
-
 /// Traces rays through one scene.
 #[derive(Debug, Clone, Copy)]
 pub struct Integrator<'a, R: Real> {

@@ -16,7 +16,7 @@ use rayon::prelude::*;
 
 use super::bvh::{Bvh, PACKET};
 use super::film::Film;
-use super::integrator::{Integrator, PacketScratch};
+use super::integrator::Integrator;
 use super::plan::Plan;
 use super::real::{Precision, Real};
 use super::region::Region;
@@ -287,17 +287,15 @@ impl Tile {
 }
 
 /// What a worker reuses from tile to tile: per pixel of a 4×4 block its sample offsets (the
-/// first also serves single rays), and the integrator's packet scratch.
-struct TileScratch<R: Real> {
+/// first also serves single rays).
+struct TileScratch {
     offsets: [Vec<[f64; 2]>; PACKET],
-    packet: PacketScratch<R>,
 }
 
-impl<R: Real> Default for TileScratch<R> {
+impl Default for TileScratch {
     fn default() -> Self {
         TileScratch {
             offsets: std::array::from_fn(|_| Vec::new()),
-            packet: PacketScratch::default(),
         }
     }
 }
@@ -324,12 +322,12 @@ fn tile_in_packets<R: Real>(
     sampling: Sampling,
     tile: Tile,
     out: &mut [[f32; 3]],
-    scratch: &mut TileScratch<R>,
+    scratch: &mut TileScratch,
     counts: &mut RayCounts,
 ) {
     const SIDE: u32 = 4;
     let n = sampling.samples() as usize;
-    let TileScratch { offsets, packet } = scratch;
+    let TileScratch { offsets } = scratch;
     // Per pixel of a block: its position in `out` and its full-image coordinates.
     let mut block: ArrayVec<(usize, u32, u32), PACKET> = ArrayVec::new();
     let mut colors = [Rgb::ZERO; PACKET];
@@ -356,7 +354,7 @@ fn tile_in_packets<R: Real>(
                     ys[p] = f64::from(y) + dy;
                 }
                 let rays = camera.rays(&xs, &ys);
-                integrator.primary_packet(&rays, block.len(), &mut colors, packet, counts);
+                integrator.primary_packet(&rays, block.len(), &mut colors, counts);
                 for (sum, &c) in sums.iter_mut().zip(&colors[..block.len()]) {
                     *sum += c;
                 }

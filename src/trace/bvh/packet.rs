@@ -107,6 +107,25 @@ impl<R: Real> RayPacket<R> {
         p
     }
 
+    /// The first `len` lanes of `origin` with one unit direction `dir` (shadow rays toward a
+    /// directional light): [`RayPacket::new`] for a packet of parallel rays, whose per-ray
+    /// fields are worked out once ([`TraceRay::new`]) instead of per lane.
+    #[inline(always)]
+    pub fn parallel(origin: &[[R; PACKET]; 3], dir: R::V, len: usize) -> RayPacket<R> {
+        let ray = TraceRay::<R>::new(R::V::ZERO, dir);
+        let mut p = RayPacket::blank(len);
+        p.origin = *origin;
+        let (d, inv, shear) = (dir.to_array(), ray.inv_dir.to_array(), ray.shear.to_array());
+        for a in 0..3 {
+            p.dir[a] = [d[a]; PACKET];
+            p.inv_dir[a] = [inv[a]; PACKET];
+            p.neg[a] = [inv[a] < R::ZERO; PACKET];
+            p.k[a] = [ray.k[a] as u32; PACKET];
+            p.shear[a] = [shear[a]; PACKET];
+        }
+        p
+    }
+
     /// The packet of `rays` (at most [`PACKET`]), lane `l` ray `l`.
     pub fn from_rays(rays: &[TraceRay<R>]) -> RayPacket<R> {
         let mut p = RayPacket::blank(rays.len());
@@ -444,7 +463,8 @@ impl<R: Real> Bvh<R> {
     }
 
     /// [`Bvh::any_hit`] for each ray of a packet, ray `l` limited to `t_max[l]` (one limit per
-    /// ray).
+    /// ray). A ray whose limit is −∞ is not cast (it answers `false` and does no work), so a
+    /// packet can keep its rays in the lanes of the rays they serve.
     pub fn any_hit_packet(
         &self,
         rays: &RayPacket<R>,
@@ -485,11 +505,15 @@ impl<R: Real> Bvh<R> {
         for (limit, &t) in limit.iter_mut().zip(t_max) {
             *limit = cull_limit(t);
         }
+        let mut open: Mask = 0;
+        for (l, &t) in t_max.iter().enumerate() {
+            open |= Mask::from(t > R::NEG_INFINITY) << l;
+        }
         let mut visit = AnyHit {
             lanes,
             t_max,
             found: [false; PACKET],
-            open: (1 << lanes.len()) - 1,
+            open,
         };
         self.traverse_packet(lanes, limit, counts, &mut visit);
         visit.found
@@ -514,12 +538,19 @@ impl<R: Real> Bvh<R> {
         for l in &mut limit[slab.len()..] {
             *l = R::NEG_INFINITY;
         }
+        // Lanes whose limit is −∞ never enter a box: they are not traced (nor counted).
+        let mut mask: Mask = 0;
+        for (l, &t) in limit.iter().enumerate() {
+            mask |= Mask::from(t > R::NEG_INFINITY) << l;
+        }
+        if mask == 0 {
+            return;
+        }
         // Pending children: their codes, and apart their lanes' entry distances as aligned
         // rows, so pushing and testing one is a whole-register store and load.
         let mut codes = ArrayVec::<u32, STACK>::new();
         let mut entries = ArrayVec::<Row<R>, STACK>::new();
         let mut current = 0usize;
-        let mut mask: Mask = (1 << slab.len()) - 1;
         loop {
             let node = &self.nodes[current];
             counts.node_tests += node.children() * u64::from(mask.count_ones());

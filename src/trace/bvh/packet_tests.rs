@@ -60,7 +60,8 @@ fn lane_wise<R: Real>(rays: &[TraceRay<R>]) -> RayPacket<R> {
     RayPacket::new(&origin, &dir, rays.len())
 }
 
-/// A lane of a packet built lane-wise is the ray [`TraceRay::new`] prepares, bit for bit:
+/// A lane of a packet built lane-wise (or of parallel rays) is the ray [`TraceRay::new`]
+/// prepares, bit for bit:
 /// directions along an axis, with a signed zero, with two or three equal largest components
 /// (the permutation's ties), and random ones.
 #[test]
@@ -92,7 +93,37 @@ fn lane_wise_packets_prepare_what_single_rays_do() {
             .collect();
         let packet = lane_wise(&rays);
         assert_eq!(packet.len(), rays.len());
+        // The same lanes with every ray parallel to lane `p`'s, prepared once.
+        let mut origin = [[R::ZERO; PACKET]; 3];
         for (l, ray) in rays.iter().enumerate() {
+            let o = ray.origin.to_array();
+            for a in 0..3 {
+                origin[a][l] = o[a];
+            }
+        }
+        let parallel: Vec<RayPacket<R>> = rays
+            .iter()
+            .map(|r| RayPacket::parallel(&origin, r.dir, rays.len()))
+            .collect();
+        for (l, ray) in rays.iter().enumerate() {
+            let p = (l + 5) % rays.len();
+            let got = parallel[p].ray(l);
+            let want = TraceRay::<R>::new(ray.origin, rays[p].dir);
+            assert_eq!(
+                (got.k, got.axis_parallel),
+                (want.k, want.axis_parallel),
+                "lane {l}"
+            );
+            for (g, w) in [
+                (got.origin, want.origin),
+                (got.inv_dir, want.inv_dir),
+                (got.shear, want.shear),
+            ] {
+                let (g, w) = (g.to_array(), w.to_array());
+                for a in 0..3 {
+                    assert_eq!(g[a].to_f64().to_bits(), w[a].to_f64().to_bits(), "lane {l}");
+                }
+            }
             let got = packet.ray(l);
             assert_eq!(got.k, ray.k, "lane {l}");
             assert_eq!(got.axis_parallel, ray.axis_parallel, "lane {l}");
@@ -131,7 +162,33 @@ fn same_as_single<R: Real>(
             .map(|l| R::from_f64(shadow_t * (1.0 + (l % 3) as f64)))
             .collect();
         let shadow = bvh.any_hit_packet(&RayPacket::from_rays(packet), &limits, &mut counts);
+        // Every third lane not cast (limit −∞): it answers false, the others as before, and
+        // the work counted is that of a packet of only the cast rays.
+        let skip = |l: usize| l % 3 == 1;
+        let masked: Vec<R> = (0..packet.len())
+            .map(|l| if skip(l) { R::NEG_INFINITY } else { limits[l] })
+            .collect();
+        let (mut in_place, mut compacted) =
+            (TraversalCounts::default(), TraversalCounts::default());
+        let partial = bvh.any_hit_packet(&RayPacket::from_rays(packet), &masked, &mut in_place);
+        let cast: Vec<TraceRay<R>> = (0..packet.len())
+            .filter(|&l| !skip(l))
+            .map(|l| packet[l])
+            .collect();
+        let cast_limits: Vec<R> = (0..packet.len())
+            .filter(|&l| !skip(l))
+            .map(|l| limits[l])
+            .collect();
+        if !cast.is_empty() {
+            bvh.any_hit_packet(&RayPacket::from_rays(&cast), &cast_limits, &mut compacted);
+        }
+        assert_eq!(in_place, compacted, "packet {p}");
         for (l, ray) in packet.iter().enumerate() {
+            assert_eq!(
+                partial[l],
+                !skip(l) && shadow[l],
+                "packet {p} lane {l} partial shadow"
+            );
             let want = bvh.closest(ray, R::INFINITY, &mut counts);
             assert_eq!(got[l], want, "packet {p} lane {l}: {ray:?}");
             assert_eq!(full.get(l), bvh.closest_hit(ray, R::INFINITY, &mut counts));
