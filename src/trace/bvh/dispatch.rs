@@ -12,7 +12,8 @@
 
 use multiversion::multiversion;
 
-use super::{Best, Bvh, PACKET, PrimitiveHit, RayPacket, TraversalCounts};
+use super::packet::PacketBest;
+use super::{Bvh, PACKET, PrimitiveHit, RayPacket, TraversalCounts};
 use crate::trace::geom::ray::TraceRay;
 use crate::trace::real::Real;
 
@@ -49,7 +50,7 @@ pub(super) fn closest_packet<R: Real>(
     rays: &RayPacket<R>,
     t_max: R,
     counts: &mut TraversalCounts,
-) -> [Best<R>; PACKET] {
+) -> PacketBest<R> {
     bvh.closest_packet_portable(rays, t_max, counts)
 }
 

@@ -29,7 +29,7 @@ use arrayvec::ArrayVec;
 
 use super::build::MAX_LEAF;
 use super::wide::{EMPTY, LEAF, W, WideNode};
-use super::{Best, Bvh, PrimitiveHit, STACK, TraversalCounts, cull_limit};
+use super::{Best, Bvh, Primitive, PrimitiveHit, STACK, TraversalCounts, cull_limit};
 use crate::trace::geom::ray::TraceRay;
 use crate::trace::geom::triangle::{LaneHits, TriangleLanes, sheared_lanes};
 use crate::trace::real::{Real, Vector, gamma};
@@ -315,10 +315,81 @@ fn pop_lane(mask: &mut Mask) -> usize {
 /// rather than each lane against the leaf's four: below it most of the 16-lane work is idle.
 const LANES_PER_TRIANGLE: u32 = 4;
 
-/// Closest hits: each lane's [`Best`], its limit following its best distance.
+/// The closest hits so far of a packet's rays, lanes last: per lane the fields of a [`Best`]
+/// (distance, primitive index or [`NO_HIT`], barycentrics), so a leaf's hits are folded in with
+/// whole-row compares and selects instead of lane by lane.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct PacketBest<R: Real> {
+    /// The distance limit: `t_max` until a hit, then the hit's distance.
+    pub t: [R; PACKET],
+    /// The hit's primitive index, [`NO_HIT`] before one.
+    pub index: [u32; PACKET],
+    /// The hit's barycentrics (meaningless for a sphere).
+    pub b: [[R; PACKET]; 3],
+}
+
+/// [`PacketBest::index`] of a lane without a hit: above every primitive index, so the
+/// closest-hit rule's tie break (least index) lets any hit win.
+pub(super) const NO_HIT: u32 = u32::MAX;
+
+impl<R: Real> PacketBest<R> {
+    fn new(t_max: R) -> Self {
+        PacketBest {
+            t: [t_max; PACKET],
+            index: [NO_HIT; PACKET],
+            b: [[R::ZERO; PACKET]; 3],
+        }
+    }
+
+    /// Lane `l` as a [`Best`] (for the single-ray leaf tests), barycentrics included where
+    /// `triangle` says the hit is a triangle's.
+    #[inline(always)]
+    fn lane(&self, l: usize, triangle: bool) -> Best<R> {
+        let b = triangle.then(|| [self.b[0][l], self.b[1][l], self.b[2][l]]);
+        Best {
+            t: self.t[l],
+            hit: (self.index[l] != NO_HIT).then_some((self.index[l] as usize, b)),
+        }
+    }
+
+    /// Store `best` into lane `l`.
+    #[inline(always)]
+    fn set_lane(&mut self, l: usize, best: &Best<R>) {
+        self.t[l] = best.t;
+        if let Some((index, b)) = best.hit {
+            self.index[l] = index as u32;
+            if let Some(b) = b {
+                for (row, b) in self.b.iter_mut().zip(b) {
+                    row[l] = b;
+                }
+            }
+        }
+    }
+
+    /// Lane `l`'s hit, as [`Best::hit`] reports it.
+    pub(super) fn hit(&self, bvh: &Bvh<R>, l: usize) -> Option<(usize, PrimitiveHit<R>)> {
+        let index = self.index[l] as usize;
+        let triangle = matches!(bvh.primitives.get(index), Some(Primitive::Triangle(_)));
+        self.lane(l, triangle).hit()
+    }
+}
+
+/// Closest hits: each lane's best hit ([`PacketBest`]), its limit following its best distance.
 struct Closest<'a, R: Real> {
     lanes: &'a RayPacket<R>,
-    best: [Best<R>; PACKET],
+    best: PacketBest<R>,
+}
+
+impl<R: Real> Closest<'_, R> {
+    /// Lane `l` through the single-ray leaf test `test`.
+    #[inline(always)]
+    fn one_lane(&mut self, bvh: &Bvh<R>, l: usize, test: impl FnOnce(&TraceRay<R>, &mut Best<R>)) {
+        let index = self.best.index[l] as usize;
+        let triangle = matches!(bvh.primitives.get(index), Some(Primitive::Triangle(_)));
+        let mut best = self.best.lane(l, triangle);
+        test(&self.lanes.ray(l), &mut best);
+        self.best.set_lane(l, &best);
+    }
 }
 
 impl<R: Real> LeafVisit<R> for Closest<'_, R> {
@@ -329,44 +400,60 @@ impl<R: Real> LeafVisit<R> for Closest<'_, R> {
         if mask.count_ones() >= LANES_PER_TRIANGLE {
             let lf = &bvh.leaves[leaf];
             let first = lf.first as usize;
-            // Each lane's limit to test with, kept up to date as lanes find hits; only lanes
-            // that hit a triangle are offered it (a miss is +∞, which never wins).
+            let best = &mut self.best;
+            // Each lane's limit to test with ([`Best::limit`]; −∞ outside `mask`), kept up to
+            // date as lanes find hits.
             let mut below = [R::NEG_INFINITY; PACKET];
-            for (l, (below, best)) in below.iter_mut().zip(&self.best).enumerate() {
-                if mask >> l & 1 != 0 {
-                    *below = best.limit();
-                }
+            for (l, below) in below.iter_mut().enumerate() {
+                let t = best.t[l];
+                let limit = if best.index[l] != NO_HIT {
+                    t.next_up()
+                } else {
+                    t
+                };
+                *below = if mask >> l & 1 != 0 {
+                    limit
+                } else {
+                    R::NEG_INFINITY
+                };
             }
-            let mut changed: Mask = 0;
             for i in 0..usize::from(lf.triangles) {
                 let hits = self.lanes.triangle(&bvh.packs[leaf], i, &below);
-                let mut m = finite_lanes(&hits.t) & mask;
-                changed |= m;
-                while m != 0 {
-                    let l = pop_lane(&mut m);
-                    let b = [hits.b[0][l], hits.b[1][l], hits.b[2][l]];
-                    self.best[l].offer(first + i, hits.t[l], Some(b));
-                    below[l] = self.best[l].limit();
+                let index = (first + i) as u32;
+                // A finite distance is below the lane's limit, so at most its best distance:
+                // it wins by being less, or by a lower index on a tie (any index beats
+                // NO_HIT), the rule of [`Best::offer`].
+                for l in 0..PACKET {
+                    let t = hits.t[l];
+                    let win = t < R::INFINITY && (t < best.t[l] || index < best.index[l]);
+                    best.t[l] = if win { t } else { best.t[l] };
+                    best.index[l] = if win { index } else { best.index[l] };
+                    for a in 0..3 {
+                        best.b[a][l] = if win { hits.b[a][l] } else { best.b[a][l] };
+                    }
+                    below[l] = if win { t.next_up() } else { below[l] };
                 }
             }
             if lf.spheres > 0 {
                 let mut m = mask;
                 while m != 0 {
                     let l = pop_lane(&mut m);
-                    bvh.leaf_closest_spheres(leaf, &self.lanes.ray(l), &mut self.best[l]);
+                    self.one_lane(bvh, l, |ray, best| {
+                        bvh.leaf_closest_spheres(leaf, ray, best)
+                    });
                 }
-                changed = mask;
-            }
-            while changed != 0 {
-                let l = pop_lane(&mut changed);
-                limit[l] = cull_limit(self.best[l].t);
             }
         } else {
             let mut m = mask;
             while m != 0 {
                 let l = pop_lane(&mut m);
-                bvh.leaf_closest(leaf, &self.lanes.ray(l), &mut self.best[l]);
-                limit[l] = cull_limit(self.best[l].t);
+                self.one_lane(bvh, l, |ray, best| bvh.leaf_closest(leaf, ray, best));
+            }
+        }
+        // Every lane's limit follows its best distance (unchanged lanes keep theirs).
+        for (l, limit) in limit.iter_mut().enumerate() {
+            if mask >> l & 1 != 0 {
+                *limit = cull_limit(self.best.t[l]);
             }
         }
         false
@@ -456,8 +543,8 @@ impl<R: Real> Bvh<R> {
     ) -> [Option<(usize, PrimitiveHit<R>)>; PACKET] {
         let best = super::dispatch::closest_packet(self, rays, t_max, counts);
         let mut out = [None; PACKET];
-        for (out, best) in out.iter_mut().zip(&best) {
-            *out = best.hit();
+        for (l, out) in out.iter_mut().enumerate() {
+            *out = best.hit(self, l);
         }
         out
     }
@@ -482,10 +569,10 @@ impl<R: Real> Bvh<R> {
         lanes: &RayPacket<R>,
         t_max: R,
         counts: &mut TraversalCounts,
-    ) -> [Best<R>; PACKET] {
+    ) -> PacketBest<R> {
         let mut visit = Closest {
             lanes,
-            best: [Best::new(t_max); PACKET],
+            best: PacketBest::new(t_max),
         };
         self.traverse_packet(lanes, [cull_limit(t_max); PACKET], counts, &mut visit);
         visit.best

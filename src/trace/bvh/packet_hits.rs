@@ -5,7 +5,8 @@
 //! than a tenth of a shaded render. Here the packet's triangles are gathered into rows and
 //! completed by [`complete_lanes`] in one pass, and the shading passes read the rows.
 
-use super::{Best, Bvh, PACKET, Primitive, RayPacket, TraversalCounts};
+use super::packet::{NO_HIT, PacketBest};
+use super::{Bvh, PACKET, Primitive, RayPacket, TraversalCounts};
 use crate::trace::geom::triangle::complete_lanes;
 use crate::trace::geom::{SurfaceHit, SurfaceRows};
 use crate::trace::lanes::{self, Rows};
@@ -56,9 +57,9 @@ impl<R: Real> Bvh<R> {
 
     /// Complete the packet's hits `best`: triangles lane-wise, spheres one by one.
     #[inline(always)]
-    fn complete_packet(&self, rays: &RayPacket<R>, best: &[Best<R>; PACKET]) -> PacketHits<R> {
+    fn complete_packet(&self, rays: &RayPacket<R>, best: &PacketBest<R>) -> PacketHits<R> {
         let zero: Rows<R, PACKET> = [[R::ZERO; PACKET]; 3];
-        let (mut p, mut n, mut b) = ([zero; 3], [zero; 3], zero);
+        let (mut p, mut n) = ([zero; 3], [zero; 3]);
         let mut out = PacketHits {
             mask: 0,
             t: [R::INFINITY; PACKET],
@@ -71,36 +72,35 @@ impl<R: Real> Bvh<R> {
             material: [0; PACKET],
         };
         let mut spheres = 0u32;
-        for (l, best) in best.iter().enumerate().take(rays.len()) {
-            let Some((index, bary)) = best.hit else {
+        for l in 0..rays.len() {
+            let index = best.index[l];
+            if index == NO_HIT {
                 continue;
-            };
+            }
             out.mask |= 1 << l;
-            out.t[l] = best.t;
-            match (&self.primitives[index], bary) {
-                (Primitive::Triangle(tri), Some(bary)) => {
+            out.t[l] = best.t[l];
+            match &self.primitives[index as usize] {
+                Primitive::Triangle(tri) => {
                     for v in 0..3 {
                         lanes::set_lane(&mut p[v], l, tri.p[v]);
                         if let Some(normals) = &tri.n {
                             lanes::set_lane(&mut n[v], l, normals[v]);
                         }
-                        b[v][l] = bary[v];
                     }
                     out.material[l] = tri.material;
                 }
-                (Primitive::Sphere(_), _) => spheres |= 1 << l,
-                (Primitive::Triangle(_), None) => unreachable!("triangle hits carry barycentrics"),
+                Primitive::Sphere(_) => spheres |= 1 << l,
             }
         }
-        // Lanes without a triangle are all zero: their results are ignored or overwritten.
-        out.surface = complete_lanes(&p, &n, &b);
+        // Lanes without a triangle are all zero (or a sphere's barycentrics, meaningless):
+        // their results are ignored or overwritten.
+        out.surface = complete_lanes(&p, &n, &best.b);
         while spheres != 0 {
             let l = spheres.trailing_zeros() as usize;
             spheres &= spheres - 1;
-            let (index, _) = best[l].hit.expect("a sphere lane has a hit");
-            if let Primitive::Sphere(s) = &self.primitives[index] {
+            if let Primitive::Sphere(s) = &self.primitives[best.index[l] as usize] {
                 let ray = rays.ray(l);
-                let hit = s.complete(ray.origin, ray.dir, best[l].t);
+                let hit = s.complete(ray.origin, ray.dir, best.t[l]);
                 out.surface.set(l, &hit);
                 out.material[l] = s.material;
             }
