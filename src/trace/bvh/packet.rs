@@ -423,6 +423,7 @@ impl<R: Real> LeafVisit<R> for Closest<'_, R> {
                 // A finite distance is below the lane's limit, so at most its best distance:
                 // it wins by being less, or by a lower index on a tie (any index beats
                 // NO_HIT), the rule of [`Best::offer`].
+                #[allow(clippy::needless_range_loop)] // a lane indexes seven rows
                 for l in 0..PACKET {
                     let t = hits.t[l];
                     let win = t < R::INFINITY && (t < best.t[l] || index < best.index[l]);
