@@ -362,14 +362,24 @@ impl<R: Real> Bvh<R> {
     #[inline(always)]
     fn leaf_blocks(&self, leaf: usize, ray: &TraceRay<R>, t_max: R) -> bool {
         let (_, hits) = self.leaf_triangles(leaf, ray, t_max);
-        hits.t.iter().any(|&t| t < t_max) || self.leaf_spheres_block(leaf, ray, t_max)
+        // Loops rather than `Iterator::any`, whose `try_fold` is not inlined into the
+        // dispatched compilations.
+        let mut blocked = false;
+        for &t in &hits.t {
+            blocked |= t < t_max;
+        }
+        blocked || self.leaf_spheres_block(leaf, ray, t_max)
     }
 
     /// The sphere half of [`Bvh::leaf_blocks`].
     #[inline(always)]
     fn leaf_spheres_block(&self, leaf: usize, ray: &TraceRay<R>, t_max: R) -> bool {
-        self.leaf_spheres(leaf)
-            .any(|(_, s)| s.intersect(ray.origin, ray.dir, t_max).is_some())
+        for (_, s) in self.leaf_spheres(leaf) {
+            if s.intersect(ray.origin, ray.dir, t_max).is_some() {
+                return true;
+            }
+        }
+        false
     }
 
     /// How many primitives the ray meets in `(0, ∞)`, every one counted (the hard cases'

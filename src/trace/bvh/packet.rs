@@ -381,13 +381,20 @@ struct Closest<'a, R: Real> {
 }
 
 impl<R: Real> Closest<'_, R> {
-    /// Lane `l` through the single-ray leaf test `test`.
+    /// Lane `l` through the single-ray test of `leaf` (of its spheres only, with
+    /// `spheres_only`). Not a closure: one would not be inlined into the dispatched
+    /// compilations.
     #[inline(always)]
-    fn one_lane(&mut self, bvh: &Bvh<R>, l: usize, test: impl FnOnce(&TraceRay<R>, &mut Best<R>)) {
+    fn one_lane(&mut self, bvh: &Bvh<R>, leaf: usize, l: usize, spheres_only: bool) {
         let index = self.best.index[l] as usize;
         let triangle = matches!(bvh.primitives.get(index), Some(Primitive::Triangle(_)));
         let mut best = self.best.lane(l, triangle);
-        test(&self.lanes.ray(l), &mut best);
+        let ray = self.lanes.ray(l);
+        if spheres_only {
+            bvh.leaf_closest_spheres(leaf, &ray, &mut best);
+        } else {
+            bvh.leaf_closest(leaf, &ray, &mut best);
+        }
         self.best.set_lane(l, &best);
     }
 }
@@ -439,16 +446,14 @@ impl<R: Real> LeafVisit<R> for Closest<'_, R> {
                 let mut m = mask;
                 while m != 0 {
                     let l = pop_lane(&mut m);
-                    self.one_lane(bvh, l, |ray, best| {
-                        bvh.leaf_closest_spheres(leaf, ray, best)
-                    });
+                    self.one_lane(bvh, leaf, l, true);
                 }
             }
         } else {
             let mut m = mask;
             while m != 0 {
                 let l = pop_lane(&mut m);
-                self.one_lane(bvh, l, |ray, best| bvh.leaf_closest(leaf, ray, best));
+                self.one_lane(bvh, leaf, l, false);
             }
         }
         // Every lane's limit follows its best distance (unchanged lanes keep theirs).
