@@ -72,6 +72,7 @@ impl<R: Real> Bvh<R> {
             material: [0; PACKET],
         };
         let mut spheres = 0u32;
+        let mut smooth = false;
         for l in 0..rays.len() {
             let index = best.index[l];
             if index == NO_HIT {
@@ -85,6 +86,7 @@ impl<R: Real> Bvh<R> {
                         lanes::set_lane(&mut p[v], l, tri.p[v]);
                         if let Some(normals) = &tri.n {
                             lanes::set_lane(&mut n[v], l, normals[v]);
+                            smooth = true;
                         }
                     }
                     out.material[l] = tri.material;
@@ -94,7 +96,7 @@ impl<R: Real> Bvh<R> {
         }
         // Lanes without a triangle are all zero (or a sphere's barycentrics, meaningless):
         // their results are ignored or overwritten.
-        out.surface = complete_lanes(&p, &n, &best.b);
+        out.surface = complete_lanes(&p, smooth.then_some(&n), &best.b);
         while spheres != 0 {
             let l = spheres.trailing_zeros() as usize;
             spheres &= spheres - 1;

@@ -88,12 +88,13 @@ impl<R: Real> TriangleGeom<R> {
 /// the triangle with vertices `p[·][·][l]` and vertex normals `n[·][·][l]`: every operation of
 /// the scalar completion, in its order, so each lane has its bits. A triangle without vertex
 /// normals is passed with all of them zero: their interpolation is then zero, which the scalar
-/// completion also answers with the geometric normal.
+/// completion also answers with the geometric normal. `n` is `None` when no lane has vertex
+/// normals (a flat mesh): the interpolation is then skipped.
 #[inline(always)]
 #[allow(clippy::needless_range_loop)] // a lane indexes a dozen rows at once
 pub fn complete_lanes<R: Real, const N: usize>(
     p: &TriangleLanes<R, N>,
-    n: &TriangleLanes<R, N>,
+    n: Option<&TriangleLanes<R, N>>,
     b: &Rows<R, N>,
 ) -> SurfaceRows<R, N> {
     let zero = [[R::ZERO; N]; 3];
@@ -104,7 +105,6 @@ pub fn complete_lanes<R: Real, const N: usize>(
         shading: zero,
     };
     let g = gamma::<R>(7);
-    let mut interpolated = zero;
     for a in 0..3 {
         for l in 0..N {
             let w = [
@@ -114,7 +114,6 @@ pub fn complete_lanes<R: Real, const N: usize>(
             ];
             s.p[a][l] = w[0] + w[1] + w[2];
             s.error[a][l] = g * (w[0].abs() + w[1].abs() + w[2].abs());
-            interpolated[a][l] = b[0][l] * n[0][a][l] + b[1][l] * n[1][a][l] + b[2][l] * n[2][a][l];
         }
     }
     // The winding's normal: (p1 − p0) × (p2 − p0), normalised as glam does (times 1/length).
@@ -130,24 +129,39 @@ pub fn complete_lanes<R: Real, const N: usize>(
         s.normal[2][l] = e1[0] * e2[1] - e2[0] * e1[1];
     }
     let length2 = lanes::dot(&s.normal, &s.normal);
-    let interpolated2 = lanes::dot(&interpolated, &interpolated);
     for l in 0..N {
         let recip = R::ONE / length2[l].sqrt();
-        let recip_shading = R::ONE / interpolated2[l].sqrt();
         for a in 0..3 {
             s.normal[a][l] = s.normal[a][l] * recip;
-            s.shading[a][l] = interpolated[a][l] * recip_shading;
         }
     }
-    let agree = lanes::dot(&s.normal, &s.shading);
+    s.shading = s.normal;
+    let Some(n) = n else {
+        return s;
+    };
+    let mut interpolated = zero;
+    for a in 0..3 {
+        for l in 0..N {
+            interpolated[a][l] = b[0][l] * n[0][a][l] + b[1][l] * n[1][a][l] + b[2][l] * n[2][a][l];
+        }
+    }
+    let interpolated2 = lanes::dot(&interpolated, &interpolated);
+    let mut shading = zero;
     for l in 0..N {
-        let smooth = interpolated2[l] > R::ZERO;
-        let flip = smooth && agree[l] < R::ZERO;
+        let recip = R::ONE / interpolated2[l].sqrt();
         for a in 0..3 {
-            if !smooth {
-                s.shading[a][l] = s.normal[a][l];
-            } else if flip {
-                s.normal[a][l] = -s.normal[a][l];
+            shading[a][l] = interpolated[a][l] * recip;
+        }
+    }
+    let agree = lanes::dot(&s.normal, &shading);
+    for l in 0..N {
+        // The scalar completion's branches: a zero interpolation keeps the geometric normal.
+        if interpolated2[l] > R::ZERO {
+            for a in 0..3 {
+                s.shading[a][l] = shading[a][l];
+                if agree[l] < R::ZERO {
+                    s.normal[a][l] = -s.normal[a][l];
+                }
             }
         }
     }
@@ -285,7 +299,7 @@ mod tests {
 
     /// Lane `l` of [`complete_lanes`] against [`TriangleGeom::complete`], bit for bit, over
     /// random triangles with and without vertex normals (normals that disagree with the
-    /// winding, and normals that cancel to zero, included).
+    /// winding, and normals that cancel to zero, included), and flat packets.
     fn lanes_match_scalar<R: Real>() {
         const N: usize = 16;
         let mut rng = StdRng::seed_from_u64(7);
@@ -301,7 +315,9 @@ mod tests {
             for l in 0..N {
                 let scale = [1e-3, 1.0, 1e4][l % 3];
                 let pos = [v(&mut rng, scale), v(&mut rng, scale), v(&mut rng, scale)];
+                // Every fifth round a flat packet, completed without the interpolation.
                 let normals = match (round + l) % 4 {
+                    _ if round % 5 == 0 => None,
                     0 => None,
                     1 => {
                         let a = v(&mut rng, 2.0);
@@ -332,7 +348,7 @@ mod tests {
                     bary,
                 ));
             }
-            let rows = complete_lanes(&p, &n, &b);
+            let rows = complete_lanes(&p, (round % 5 != 0).then_some(&n), &b);
             for (l, (tri, bary)) in tris.iter().enumerate() {
                 let want = tri.complete(&TriangleHit {
                     t: R::ONE,
