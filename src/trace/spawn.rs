@@ -117,14 +117,8 @@ mod tests {
         let mut rng = StdRng::seed_from_u64(11);
         let v = |rng: &mut StdRng| DVec3::new(rng.random(), rng.random(), rng.random()) - 0.5;
         for round in 0..300 {
-            let zero = [[R::ZERO; N]; 3];
-            let mut rows = SurfaceRows {
-                p: zero,
-                error: zero,
-                normal: zero,
-                shading: zero,
-            };
-            let mut w = zero;
+            let mut rows = SurfaceRows::zero();
+            let mut w = [[R::ZERO; N]; 3];
             let mut points = Vec::new();
             for l in 0..N {
                 let mut normal = v(&mut rng).normalize();

@@ -63,12 +63,7 @@ impl<R: Real> Bvh<R> {
         let mut out = PacketHits {
             mask: 0,
             t: [R::INFINITY; PACKET],
-            surface: SurfaceRows {
-                p: zero,
-                error: zero,
-                normal: zero,
-                shading: zero,
-            },
+            surface: SurfaceRows::zero(),
             material: [0; PACKET],
         };
         let mut spheres = 0u32;

@@ -60,6 +60,23 @@ fn lane_wise<R: Real>(rays: &[TraceRay<R>]) -> RayPacket<R> {
     RayPacket::new(&origin, &dir, rays.len())
 }
 
+/// Every field of `got` has `want`'s bits (lane `l` in the message).
+fn same_bits<R: Real>(got: &TraceRay<R>, want: &TraceRay<R>, l: usize) {
+    assert_eq!(got.k, want.k, "lane {l}");
+    assert_eq!(got.axis_parallel, want.axis_parallel, "lane {l}");
+    for (g, w) in [
+        (got.origin, want.origin),
+        (got.dir, want.dir),
+        (got.inv_dir, want.inv_dir),
+        (got.shear, want.shear),
+    ] {
+        let (g, w) = (g.to_array(), w.to_array());
+        for a in 0..3 {
+            assert_eq!(g[a].to_f64().to_bits(), w[a].to_f64().to_bits(), "lane {l}");
+        }
+    }
+}
+
 /// A lane of a packet built lane-wise (or of parallel rays) is the ray [`TraceRay::new`]
 /// prepares, bit for bit:
 /// directions along an axis, with a signed zero, with two or three equal largest components
@@ -109,35 +126,8 @@ fn lane_wise_packets_prepare_what_single_rays_do() {
             let p = (l + 5) % rays.len();
             let got = parallel[p].ray(l);
             let want = TraceRay::<R>::new(ray.origin, rays[p].dir);
-            assert_eq!(
-                (got.k, got.axis_parallel),
-                (want.k, want.axis_parallel),
-                "lane {l}"
-            );
-            for (g, w) in [
-                (got.origin, want.origin),
-                (got.inv_dir, want.inv_dir),
-                (got.shear, want.shear),
-            ] {
-                let (g, w) = (g.to_array(), w.to_array());
-                for a in 0..3 {
-                    assert_eq!(g[a].to_f64().to_bits(), w[a].to_f64().to_bits(), "lane {l}");
-                }
-            }
-            let got = packet.ray(l);
-            assert_eq!(got.k, ray.k, "lane {l}");
-            assert_eq!(got.axis_parallel, ray.axis_parallel, "lane {l}");
-            for (g, w) in [
-                (got.origin, ray.origin),
-                (got.dir, ray.dir),
-                (got.inv_dir, ray.inv_dir),
-                (got.shear, ray.shear),
-            ] {
-                let (g, w) = (g.to_array(), w.to_array());
-                for a in 0..3 {
-                    assert_eq!(g[a].to_f64().to_bits(), w[a].to_f64().to_bits(), "lane {l}");
-                }
-            }
+            same_bits(&got, &want, l);
+            same_bits(&packet.ray(l), ray, l);
         }
     }
     check::<f32>(&dirs);

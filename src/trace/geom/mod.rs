@@ -45,6 +45,18 @@ pub struct SurfaceRows<R: Real, const N: usize> {
 }
 
 impl<R: Real, const N: usize> SurfaceRows<R, N> {
+    /// Every lane zero, to be filled in.
+    #[inline(always)]
+    pub fn zero() -> Self {
+        let zero = [[R::ZERO; N]; 3];
+        SurfaceRows {
+            p: zero,
+            error: zero,
+            normal: zero,
+            shading: zero,
+        }
+    }
+
     /// Lane `l`'s surface point.
     #[inline(always)]
     pub fn point(&self, l: usize) -> SurfacePoint<R> {

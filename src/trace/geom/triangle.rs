@@ -98,12 +98,7 @@ pub fn complete_lanes<R: Real, const N: usize>(
     b: &Rows<R, N>,
 ) -> SurfaceRows<R, N> {
     let zero = [[R::ZERO; N]; 3];
-    let mut s = SurfaceRows {
-        p: zero,
-        error: zero,
-        normal: zero,
-        shading: zero,
-    };
+    let mut s = SurfaceRows::zero();
     let g = gamma::<R>(7);
     for a in 0..3 {
         for l in 0..N {
