@@ -15,7 +15,9 @@
 //! rays at once instead, with the same per-lane operations). A child is
 //! entered when any active ray enters it, and a ray is active in a subtree only while its entry
 //! distance is within its own limit, as a lone ray would cull. Children are visited nearest
-//! first by the least entry distance of the packet's rays; the visiting order differs from a
+//! first by the entry distance of the packet's first active ray (its rays are coherent; the
+//! least over all sixteen lanes cost more instructions and found the same hits); the visiting
+//! order differs from a
 //! lone ray's, which the closest-hit rule ([`super::Best`]: least t, then least index) makes
 //! irrelevant. Diverging rays simply leave lanes inactive; the renderer uses packets only for
 //! coherent rays (primary rays and the shadow rays of one light), secondary rays stay single.
@@ -272,25 +274,6 @@ trait LeafVisit<R: Real> {
 
     /// Test `leaf` for the lanes of `mask`, lowering their limits; whether to stop.
     fn visit(&mut self, bvh: &Bvh<R>, leaf: usize, mask: Mask, limit: &mut [R; PACKET]) -> bool;
-}
-
-/// The least of a packet's entry distances, as a tree of pairwise minima (a chain of sixteen
-/// dependent comparisons was a quarter of the traversal's time). The distances are never NaN
-/// (each is +∞ or a slab maximum that starts at 0 and skips NaN), so the order of the
-/// comparisons cannot change the answer.
-#[inline(always)]
-fn lane_min<R: Real>(t: &[R; PACKET]) -> R {
-    let mut v = *t;
-    let mut half = PACKET / 2;
-    while half > 0 {
-        for i in 0..half {
-            if v[i + half] < v[i] {
-                v[i] = v[i + half];
-            }
-        }
-        half /= 2;
-    }
-    v[0]
 }
 
 /// The lanes whose distance is finite (a hit below its limit).
@@ -653,8 +636,9 @@ impl<R: Real> Bvh<R> {
                     lane_limit[l] = limit[l];
                 }
             }
-            // The entered children; for [`LeafVisit::NEAREST_FIRST`] sorted by the packet's least
-            // entry distance, farthest first (popped nearest first).
+            // The entered children; for [`LeafVisit::NEAREST_FIRST`] sorted by the first active
+            // ray's entry distance, farthest first (popped nearest first).
+            let rep = mask.trailing_zeros() as usize;
             let mut entered = [(0u32, R::ZERO, 0usize); W];
             let mut rows = [Row([R::ZERO; PACKET]); W];
             let mut n = 0;
@@ -670,8 +654,9 @@ impl<R: Real> Bvh<R> {
                     }
                     continue;
                 }
-                let key = lane_min(&rows[c].0);
-                if key < R::INFINITY {
+                if finite_lanes(&rows[c].0) != 0 {
+                    // +∞ when the first active ray misses this child: visited last.
+                    let key = rows[c].0[rep];
                     let mut j = n;
                     while j > 0 && entered[j - 1].1 < key {
                         entered[j] = entered[j - 1];
