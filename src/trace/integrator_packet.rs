@@ -24,7 +24,7 @@ use glam::DVec3;
 use super::{Integrator, facing_light, lit_term, shadow_segment};
 use crate::project::RayRows;
 use crate::trace::bvh::{PACKET, PacketHits, RayPacket};
-use crate::trace::lanes::{self, Rows};
+use crate::trace::lanes::{self, Rows, lanes_of};
 use crate::trace::light::{Incidence, PreparedLight};
 use crate::trace::real::{Real, Vector};
 use crate::trace::scene::Rgb;
@@ -56,18 +56,6 @@ impl<R: Real> ShadowRays<R> {
         self.t_max[l] = t_max;
         self.terms[l] = term;
     }
-}
-
-/// The lanes of `mask`, lowest first.
-#[inline(always)]
-fn lanes_of(mut mask: u32) -> impl Iterator<Item = usize> {
-    std::iter::from_fn(move || {
-        (mask != 0).then(|| {
-            let l = mask.trailing_zeros() as usize;
-            mask &= mask - 1;
-            l
-        })
-    })
 }
 
 impl<R: Real> Integrator<'_, R> {

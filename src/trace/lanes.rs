@@ -12,6 +12,18 @@ use super::real::{Real, Vector};
 /// `N` three-component vectors, per axis and then per lane.
 pub type Rows<R, const N: usize> = [[R; N]; 3];
 
+/// The lanes whose bits are set in `mask`, lowest first.
+#[inline(always)]
+pub fn lanes_of(mut mask: u32) -> impl Iterator<Item = usize> {
+    std::iter::from_fn(move || {
+        (mask != 0).then(|| {
+            let l = mask.trailing_zeros() as usize;
+            mask &= mask - 1;
+            l
+        })
+    })
+}
+
 /// Per lane, the dot product `a·b` in glam's order.
 #[inline(always)]
 pub fn dot<R: Real, const N: usize>(a: &Rows<R, N>, b: &Rows<R, N>) -> [R; N] {

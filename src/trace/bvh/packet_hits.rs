@@ -92,9 +92,7 @@ impl<R: Real> Bvh<R> {
         // Lanes without a triangle are all zero (or a sphere's barycentrics, meaningless):
         // their results are ignored or overwritten.
         out.surface = complete_lanes(&p, smooth.then_some(&n), &best.b);
-        while spheres != 0 {
-            let l = spheres.trailing_zeros() as usize;
-            spheres &= spheres - 1;
+        for l in lanes::lanes_of(spheres) {
             if let Primitive::Sphere(s) = &self.primitives[best.index[l] as usize] {
                 let ray = rays.ray(l);
                 let hit = s.complete(ray.origin, ray.dir, best.t[l]);
