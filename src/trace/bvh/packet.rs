@@ -324,14 +324,14 @@ impl<R: Real> PacketBest<R> {
         }
     }
 
-    /// Lane `l` as a [`Best`] (for the single-ray leaf tests, which never read the
-    /// barycentrics: they are carried along, meaningless for a sphere).
+    /// Lane `l` as a [`Best`] (for the single-ray leaf tests), barycentrics included where
+    /// `triangle` says the hit is a triangle's.
     #[inline(always)]
-    fn lane(&self, l: usize) -> Best<R> {
-        let b = [self.b[0][l], self.b[1][l], self.b[2][l]];
+    fn lane(&self, l: usize, triangle: bool) -> Best<R> {
+        let b = triangle.then(|| [self.b[0][l], self.b[1][l], self.b[2][l]]);
         Best {
             t: self.t[l],
-            hit: (self.index[l] != NO_HIT).then_some((self.index[l] as usize, Some(b))),
+            hit: (self.index[l] != NO_HIT).then_some((self.index[l] as usize, b)),
         }
     }
 
@@ -349,13 +349,11 @@ impl<R: Real> PacketBest<R> {
         }
     }
 
-    /// Lane `l`'s hit, as [`Best::hit`] reports it (no barycentrics for a sphere).
+    /// Lane `l`'s hit, as [`Best::hit`] reports it.
     pub(super) fn hit(&self, bvh: &Bvh<R>, l: usize) -> Option<(usize, PrimitiveHit<R>)> {
-        let (index, mut hit) = self.lane(l).hit()?;
-        if !matches!(bvh.primitives[index], Primitive::Triangle(_)) {
-            hit.b = None;
-        }
-        Some((index, hit))
+        let index = self.index[l] as usize;
+        let triangle = matches!(bvh.primitives.get(index), Some(Primitive::Triangle(_)));
+        self.lane(l, triangle).hit()
     }
 }
 
@@ -371,7 +369,9 @@ impl<R: Real> Closest<'_, R> {
     /// compilations.
     #[inline(always)]
     fn one_lane(&mut self, bvh: &Bvh<R>, leaf: usize, l: usize, spheres_only: bool) {
-        let mut best = self.best.lane(l);
+        let index = self.best.index[l] as usize;
+        let triangle = matches!(bvh.primitives.get(index), Some(Primitive::Triangle(_)));
+        let mut best = self.best.lane(l, triangle);
         let ray = self.lanes.ray(l);
         if spheres_only {
             bvh.leaf_closest_spheres(leaf, &ray, &mut best);
