@@ -30,6 +30,8 @@ use super::scene::Rgb;
 use super::spawn::SurfacePoint;
 use super::stats::RayCounts;
 
+#[path = "integrator_lit.rs"]
+mod lit;
 #[path = "integrator_packet.rs"]
 mod packet;
 

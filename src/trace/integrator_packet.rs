@@ -21,42 +21,16 @@
 
 use glam::DVec3;
 
-use super::{Integrator, facing_light, lit_term, shadow_segment};
+use super::lit::{IncidentRows, MaterialRows, add_lit_terms};
+use super::{Integrator, facing_light, shadow_segment};
 use crate::project::RayRows;
 use crate::trace::bvh::{PACKET, PacketHits, RayPacket};
 use crate::trace::lanes::{self, Rows, lanes_of};
-use crate::trace::light::{Incidence, PreparedLight};
+use crate::trace::light::PreparedLight;
 use crate::trace::real::{Real, Vector};
 use crate::trace::scene::Rgb;
 use crate::trace::spawn::offset_origins;
 use crate::trace::stats::RayCounts;
-
-/// A packet's shadow rays toward one light, in the lanes of the camera rays they serve: the
-/// lanes that cast one, each lane's limit (−∞ where none is cast) and the term it adds when
-/// its ray is not blocked.
-struct ShadowRays<R: Real> {
-    cast: u32,
-    t_max: [R; PACKET],
-    terms: [Rgb; PACKET],
-}
-
-impl<R: Real> ShadowRays<R> {
-    fn none() -> Self {
-        ShadowRays {
-            cast: 0,
-            t_max: [R::NEG_INFINITY; PACKET],
-            terms: [Rgb::ZERO; PACKET],
-        }
-    }
-
-    /// Lane `l` casts a ray up to `t_max` and adds `term` when it is not blocked.
-    #[inline(always)]
-    fn cast(&mut self, l: usize, t_max: R, term: Rgb) {
-        self.cast |= 1 << l;
-        self.t_max[l] = t_max;
-        self.terms[l] = term;
-    }
-}
 
 impl<R: Real> Integrator<'_, R> {
     /// [`Integrator::primary`] for the first `len` lanes of `rays` (coherent camera rays) at
@@ -77,6 +51,11 @@ impl<R: Real> Integrator<'_, R> {
         let hits = self
             .bvh
             .closest_hit_packet(&trace, R::INFINITY, &mut counts.traversal);
+        if hits.mask == 0 {
+            // Every ray sees the background (a block beside the scene): nothing to shade.
+            out[..len].fill(self.plan.background);
+            return;
+        }
         let n = facing_normals(&hits.surface.shading, dir);
         // Background or ambient terms; the lit lanes.
         let materials = &self.plan.materials;
@@ -90,19 +69,24 @@ impl<R: Real> Integrator<'_, R> {
             *out = m.ambient.unwrap_or(Rgb::ZERO);
             lit |= u32::from(m.lit) << l;
         }
-        // Light by light, the lit lanes' terms where their shadow rays are not blocked.
-        let mut sums = [Rgb::ZERO; PACKET];
+        // Light by light, the lit lanes' terms where their shadow rays are not blocked; then
+        // the secondary rays one by one.
         if lit != 0 {
+            let m = MaterialRows::new(materials, &hits.material, lit);
+            let mut v = *dir;
+            for c in v.iter_mut().flatten() {
+                *c = -*c;
+            }
+            let mut sums = [[0.0; PACKET]; 3];
             for light in &self.plan.lights {
-                self.add_light(light, &hits, &n, dir, lit, len, &mut sums, counts);
+                self.add_light(light, &hits, &m, &n, &v, lit, len, &mut sums, counts);
+            }
+            for l in lanes_of(lit) {
+                out[l] += lanes::lane(&sums, l);
             }
         }
-        // The direct sums, then the secondary rays one by one.
-        for l in lanes_of(hits.mask) {
-            if lit >> l & 1 != 0 {
-                out[l] += sums[l];
-            }
-            if self.plan.max_depth > 0 {
+        if self.plan.max_depth > 0 {
+            for l in lanes_of(hits.mask) {
                 let hit = hits.get(l).expect("a lane of the mask has a hit");
                 let material = &materials[hit.material as usize];
                 let (nl, d) = (lanes::lane(&n, l), lanes::lane(dir, l));
@@ -112,73 +96,86 @@ impl<R: Real> Integrator<'_, R> {
     }
 
     /// Add to `sums` what `light` brings to the `lit` lanes of a packet whose hits are `hits`,
-    /// with facing normals `n` and camera directions `dir`: each lane's term where the light
-    /// faces it and its shadow ray is not blocked.
+    /// with materials `m`, facing normals `n` and directions toward the viewer `v`: each lane's
+    /// term where the light faces it and its shadow ray is not blocked. The terms are worked
+    /// out after the shadow rays, so a blocked lane costs none.
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     fn add_light(
         &self,
         light: &PreparedLight,
         hits: &PacketHits<R>,
+        m: &MaterialRows,
         n: &Rows<f64, PACKET>,
-        dir: &Rows<f64, PACKET>,
+        v: &Rows<f64, PACKET>,
         lit: u32,
         len: usize,
-        sums: &mut [Rgb; PACKET],
+        sums: &mut Rows<f64, PACKET>,
         counts: &mut RayCounts,
     ) {
-        let materials = &self.plan.materials;
-        let term = |l: usize, inc: &Incidence, n_dot_l: f64| {
-            let m = &materials[hits.material[l] as usize];
-            lit_term(m, lanes::lane(n, l), -lanes::lane(dir, l), inc, n_dot_l)
+        let mut inc = IncidentRows {
+            toward: [[0.0; PACKET]; 3],
+            intensity: [[0.0; PACKET]; 3],
+            n_dot_l: [0.0; PACKET],
         };
-        let mut shadow = ShadowRays::none();
+        // The lanes that cast a shadow ray (the light delivers something and faces them), and
+        // each lane's limit (−∞: not cast).
+        let mut cast = 0u32;
+        let mut t_max = [R::NEG_INFINITY; PACKET];
         let rays = if light.is_uniform() {
             // The same incidence everywhere: the origins offset lane-wise, one direction.
-            let Some(inc) = light.incidence(DVec3::ZERO) else {
+            let Some(i) = light.incidence(DVec3::ZERO) else {
                 return;
             };
-            let toward = R::V::from_dvec3(inc.toward);
-            let origins = offset_origins(&hits.surface, &splat(toward));
-            let n_dot_l = lanes::dot(n, &splat(inc.toward));
+            inc.toward = splat::<f64>(i.toward);
+            inc.intensity = splat::<f64>(i.intensity);
+            inc.n_dot_l = lanes::dot(n, &inc.toward);
             for l in lanes_of(lit) {
-                if n_dot_l[l] > 0.0 {
-                    shadow.cast(l, R::INFINITY, term(l, &inc, n_dot_l[l]));
+                if inc.n_dot_l[l] > 0.0 {
+                    cast |= 1 << l;
+                    t_max[l] = R::INFINITY;
                 }
             }
-            if shadow.cast == 0 {
+            if cast == 0 {
                 return;
             }
+            let toward = R::V::from_dvec3(i.toward);
+            let origins = offset_origins(&hits.surface, &splat(toward));
             RayPacket::parallel(&origins, toward, len)
         } else {
             let p = lanes::to_f64(&hits.surface.p);
             let zero = [[R::ZERO; PACKET]; 3];
             let (mut origin, mut to) = (zero, zero);
             for l in lanes_of(lit) {
-                let Some((inc, n_dot_l)) =
-                    facing_light(light, lanes::lane(&p, l), lanes::lane(n, l))
+                let Some((i, n_dot_l)) = facing_light(light, lanes::lane(&p, l), lanes::lane(n, l))
                 else {
                     continue;
                 };
-                let (o, d, t_max) = shadow_segment(&hits.surface.point(l), &inc);
+                let (o, d, limit) = shadow_segment(&hits.surface.point(l), &i);
                 lanes::set_lane(&mut origin, l, o);
                 lanes::set_lane(&mut to, l, d);
-                shadow.cast(l, t_max, term(l, &inc, n_dot_l));
+                cast |= 1 << l;
+                t_max[l] = limit;
+                lanes::set_lane(&mut inc.toward, l, i.toward);
+                lanes::set_lane(&mut inc.intensity, l, i.intensity);
+                inc.n_dot_l[l] = n_dot_l;
             }
-            if shadow.cast == 0 {
+            if cast == 0 {
                 return;
             }
             RayPacket::new(&origin, &to, len)
         };
-        counts.shadow += u64::from(shadow.cast.count_ones());
+        counts.shadow += u64::from(cast.count_ones());
         let blocked = self
             .bvh
-            .any_hit_packet(&rays, &shadow.t_max[..len], &mut counts.traversal);
-        for l in lanes_of(shadow.cast) {
-            if !blocked[l] {
-                sums[l] += shadow.terms[l];
+            .any_hit_packet(&rays, &t_max[..len], &mut counts.traversal);
+        let mut visible = cast;
+        for l in lanes_of(cast) {
+            if blocked[l] {
+                visible &= !(1 << l);
             }
         }
+        add_lit_terms(m, n, v, &inc, visible, sums);
     }
 }
 

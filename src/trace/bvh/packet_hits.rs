@@ -89,9 +89,12 @@ impl<R: Real> Bvh<R> {
                 Primitive::Sphere(_) => spheres |= 1 << l,
             }
         }
-        // Lanes without a triangle are all zero (or a sphere's barycentrics, meaningless):
-        // their results are ignored or overwritten.
-        out.surface = complete_lanes(&p, smooth.then_some(&n), &best.b);
+        // Only when some lane hit a triangle (a block beside the scene has none). Lanes without
+        // a triangle are all zero (or a sphere's barycentrics, meaningless): their results are
+        // ignored or overwritten.
+        if out.mask & !spheres != 0 {
+            out.surface = complete_lanes(&p, smooth.then_some(&n), &best.b);
+        }
         for l in lanes::lanes_of(spheres) {
             if let Primitive::Sphere(s) = &self.primitives[best.index[l] as usize] {
                 let ray = rays.ray(l);
