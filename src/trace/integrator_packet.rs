@@ -5,19 +5,19 @@
 //! Why passes: shading a camera hit needs its shadow rays' answers, and those are cheapest as
 //! one packet per light (rays to one light start close together and converge or run parallel).
 //! So the packet's hits are completed together (lanes last, [`PacketHits`]); then, light by
-//! light, each lit lane works out what the light would add (before its shadow answer is known,
-//! which only costs work on lanes found blocked) and where its shadow ray starts, the light's
-//! shadow rays are cast as one packet with every lane in its place (a lane that casts none has
-//! limit −∞), and the unblocked terms are added. Toward a directional light every shadow ray has
-//! the same direction, so the origins are offset lane-wise and the packet is prepared once
+//! light, each lit lane works out whether the light faces it and where its shadow ray starts,
+//! the light's shadow rays are cast as one packet with every lane in its place (a lane that
+//! casts none has limit −∞), and the unblocked lanes' Phong terms are worked out a row at a
+//! time and added (`integrator_lit.rs`). Toward a directional light every shadow ray has the
+//! same direction, so the origins are offset lane-wise and the packet is prepared once
 //! ([`RayPacket::parallel`]). Mirror and refracted rays, which diverge, are traced one by one
 //! afterwards by the same [`Integrator::add_secondary`] as the recursion.
 //!
 //! The arithmetic is the recursion's, term by term and in the same order (the ambient term,
 //! then the lights' terms summed in light order, then mirror, then refraction), through the
-//! shared [`facing_light`], [`lit_term`] and [`shadow_segment`] (or their lane-wise twins,
-//! tested bit for bit against them), so a pixel's bits and every ray count are those of
-//! [`Integrator::primary`] (tested in `render_tests.rs`).
+//! shared [`facing_light`] and [`shadow_segment`] or lane-wise twins of them and of
+//! `lit_term`, tested bit for bit against them, so a pixel's bits and every ray count are
+//! those of [`Integrator::primary`] (tested in `render_tests.rs`).
 
 use glam::DVec3;
 
