@@ -362,11 +362,14 @@ impl Camera {
                 }
                 // `normalize`: times the reciprocal of the length.
                 let dir = &mut out.dir;
-                for i in 0..N {
+                let mut inv_len = [0.0; N];
+                for (i, inv) in inv_len.iter_mut().enumerate() {
                     let [x, y, z] = [dir[0][i], dir[1][i], dir[2][i]];
-                    let inv_len = 1.0 / (x * x + y * y + z * z).sqrt();
-                    for row in dir.iter_mut() {
-                        row[i] *= inv_len;
+                    *inv = 1.0 / (x * x + y * y + z * z).sqrt();
+                }
+                for row in dir.iter_mut() {
+                    for (c, inv) in row.iter_mut().zip(inv_len) {
+                        *c *= inv;
                     }
                 }
             }

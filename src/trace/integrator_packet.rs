@@ -59,23 +59,25 @@ impl<R: Real> Integrator<'_, R> {
         let n = facing_normals(&hits.surface.shading, dir);
         // Background or ambient terms; the lit lanes.
         let materials = &self.plan.materials;
+        // Branch-free over the lanes (a missing lane reads material 0 and drops it), since
+        // whether a lane hit is as unpredictable as the scene's silhouettes.
         let mut lit = 0u32;
         for (l, out) in out.iter_mut().enumerate().take(len) {
-            if hits.mask >> l & 1 == 0 {
-                *out = self.plan.background;
-                continue;
-            }
-            let m = &materials[hits.material[l] as usize];
-            *out = m.ambient.unwrap_or(Rgb::ZERO);
-            lit |= u32::from(m.lit) << l;
+            let hit = hits.mask >> l & 1 != 0;
+            let m = &materials[if hit { hits.material[l] as usize } else { 0 }];
+            let ambient = m.ambient.unwrap_or(Rgb::ZERO);
+            *out = if hit { ambient } else { self.plan.background };
+            lit |= u32::from(hit & m.lit) << l;
         }
         // Light by light, the lit lanes' terms where their shadow rays are not blocked; then
         // the secondary rays one by one.
         if lit != 0 {
             let m = MaterialRows::new(materials, &hits.material, lit);
             let mut v = *dir;
-            for c in v.iter_mut().flatten() {
-                *c = -*c;
+            for row in &mut v {
+                for c in row {
+                    *c = -*c;
+                }
             }
             let mut sums = [[0.0; PACKET]; 3];
             for light in &self.plan.lights {
@@ -130,11 +132,10 @@ impl<R: Real> Integrator<'_, R> {
             inc.toward = splat::<f64>(i.toward);
             inc.intensity = splat::<f64>(i.intensity);
             inc.n_dot_l = lanes::dot(n, &inc.toward);
-            for l in lanes_of(lit) {
-                if inc.n_dot_l[l] > 0.0 {
-                    cast |= 1 << l;
-                    t_max[l] = R::INFINITY;
-                }
+            for (l, t_max) in t_max.iter_mut().enumerate() {
+                let on = lit >> l & 1 != 0 && inc.n_dot_l[l] > 0.0;
+                cast |= u32::from(on) << l;
+                *t_max = if on { R::INFINITY } else { R::NEG_INFINITY };
             }
             if cast == 0 {
                 return;
@@ -170,10 +171,8 @@ impl<R: Real> Integrator<'_, R> {
             .bvh
             .any_hit_packet(&rays, &t_max[..len], &mut counts.traversal);
         let mut visible = cast;
-        for l in lanes_of(cast) {
-            if blocked[l] {
-                visible &= !(1 << l);
-            }
+        for (l, &b) in blocked.iter().enumerate() {
+            visible &= !(u32::from(b) << l);
         }
         add_lit_terms(m, n, v, &inc, visible, sums);
     }

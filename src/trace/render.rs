@@ -10,7 +10,6 @@
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
-use arrayvec::ArrayVec;
 use multiversion::multiversion;
 use rayon::prelude::*;
 
@@ -328,40 +327,41 @@ fn tile_in_packets<R: Real>(
     const SIDE: u32 = 4;
     let n = sampling.samples() as usize;
     let TileScratch { offsets } = scratch;
-    // Per pixel of a block: its position in `out` and its full-image coordinates.
-    let mut block: ArrayVec<(usize, u32, u32), PACKET> = ArrayVec::new();
     let mut colors = [Rgb::ZERO; PACKET];
     for by in (0..tile.height).step_by(SIDE as usize) {
         for bx in (0..tile.width).step_by(SIDE as usize) {
-            block.clear();
-            for y in by..(by + SIDE).min(tile.height) {
-                for x in bx..(bx + SIDE).min(tile.width) {
-                    let (px, py) = (tile.x0 + x, tile.y0 + y);
-                    if n > 1 {
-                        sampling.offsets(px, py, &mut offsets[block.len()]);
-                    }
-                    block.push((tile.index(x, y), px, py));
+            // The block's pixels row by row, lane p at column p % w and row p / w.
+            let (w, h) = (SIDE.min(tile.width - bx), SIDE.min(tile.height - by));
+            let len = (w * h) as usize;
+            let (x0, y0) = (tile.x0 + bx, tile.y0 + by);
+            let mut px = [0.0; PACKET];
+            let mut py = [0.0; PACKET];
+            for p in 0..len {
+                let (x, y) = (x0 + p as u32 % w, y0 + p as u32 / w);
+                (px[p], py[p]) = (f64::from(x), f64::from(y));
+                if n > 1 {
+                    sampling.offsets(x, y, &mut offsets[p]);
                 }
             }
             let mut sums = [Rgb::ZERO; PACKET];
             // Lanes past the block's pixels keep position 0 and are not traced.
             let (mut xs, mut ys) = ([0.0; PACKET], [0.0; PACKET]);
-            let offset = |p: usize, s: usize| if n > 1 { offsets[p][s] } else { CENTRE };
             for s in 0..n {
-                for (p, &(_, x, y)) in block.iter().enumerate() {
-                    let [dx, dy] = offset(p, s);
-                    xs[p] = f64::from(x) + dx;
-                    ys[p] = f64::from(y) + dy;
+                for p in 0..len {
+                    let [dx, dy] = if n > 1 { offsets[p][s] } else { CENTRE };
+                    xs[p] = px[p] + dx;
+                    ys[p] = py[p] + dy;
                 }
                 let rays = camera.rays(&xs, &ys);
-                integrator.primary_packet(&rays, block.len(), &mut colors, counts);
-                for (sum, &c) in sums.iter_mut().zip(&colors[..block.len()]) {
+                integrator.primary_packet(&rays, len, &mut colors, counts);
+                for (sum, &c) in sums.iter_mut().zip(&colors[..len]) {
                     *sum += c;
                 }
             }
-            for (p, &(i, _, _)) in block.iter().enumerate() {
+            for (p, &sum) in sums[..len].iter().enumerate() {
+                let i = tile.index(bx + p as u32 % w, by + p as u32 / w);
                 // x / 1 is x: one sample skips the division.
-                out[i] = rgb32(if n > 1 { sums[p] / n as f64 } else { sums[p] });
+                out[i] = rgb32(if n > 1 { sum / n as f64 } else { sum });
             }
         }
     }
