@@ -334,23 +334,32 @@ fn tile_in_packets<R: Real>(
             let (w, h) = (SIDE.min(tile.width - bx), SIDE.min(tile.height - by));
             let len = (w * h) as usize;
             let (x0, y0) = (tile.x0 + bx, tile.y0 + by);
+            // Every lane's position, as whole rows (lanes past the block's pixels are not
+            // traced).
             let mut px = [0.0; PACKET];
             let mut py = [0.0; PACKET];
-            for p in 0..len {
-                let (x, y) = (x0 + p as u32 % w, y0 + p as u32 / w);
-                (px[p], py[p]) = (f64::from(x), f64::from(y));
-                if n > 1 {
-                    sampling.offsets(x, y, &mut offsets[p]);
+            for (p, (px, py)) in px.iter_mut().zip(&mut py).enumerate() {
+                let p = p as u32;
+                (*px, *py) = (f64::from(x0 + p % w), f64::from(y0 + p / w));
+            }
+            if n > 1 {
+                for p in 0..len as u32 {
+                    sampling.offsets(x0 + p % w, y0 + p / w, &mut offsets[p as usize]);
                 }
             }
             let mut sums = [Rgb::ZERO; PACKET];
-            // Lanes past the block's pixels keep position 0 and are not traced.
             let (mut xs, mut ys) = ([0.0; PACKET], [0.0; PACKET]);
             for s in 0..n {
-                for p in 0..len {
-                    let [dx, dy] = if n > 1 { offsets[p][s] } else { CENTRE };
-                    xs[p] = px[p] + dx;
-                    ys[p] = py[p] + dy;
+                if n == 1 {
+                    let [dx, dy] = CENTRE;
+                    xs = px.map(|x| x + dx);
+                    ys = py.map(|y| y + dy);
+                } else {
+                    for p in 0..len {
+                        let [dx, dy] = offsets[p][s];
+                        xs[p] = px[p] + dx;
+                        ys[p] = py[p] + dy;
+                    }
                 }
                 let rays = camera.rays(&xs, &ys);
                 integrator.primary_packet(&rays, len, &mut colors, counts);
