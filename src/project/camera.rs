@@ -338,15 +338,32 @@ impl Camera {
     /// packets want them. `ray` is its one-lane case, so each lane has `ray`'s bits.
     #[inline(always)]
     pub fn rays<const N: usize>(&self, x: &[f64; N], y: &[f64; N]) -> RayRows<N> {
+        self.rays_through(&self.plane_us(x), &self.plane_vs(y))
+    }
+
+    /// The image-plane coordinate u of columns `x` ([`pixel_to_plane`](Self::pixel_to_plane)'s
+    /// first, lane by lane). It depends on the column alone, so a block of pixel centres needs
+    /// one per column rather than one per pixel (each costs a division).
+    #[inline(always)]
+    pub fn plane_us<const N: usize>(&self, x: &[f64; N]) -> [f64; N] {
         let w = &self.window;
-        let (width, height) = (f64::from(self.width), f64::from(self.height));
-        let (plane_w, plane_h) = (w.width(), w.height());
-        let mut su = [0.0; N];
-        let mut sv = [0.0; N];
-        for i in 0..N {
-            su[i] = w.left + plane_w * (x[i] / width);
-            sv[i] = w.top - plane_h * (y[i] / height);
-        }
+        let (width, plane_w) = (f64::from(self.width), w.width());
+        x.map(|x| w.left + plane_w * (x / width))
+    }
+
+    /// The image-plane coordinate v of rows `y` ([`pixel_to_plane`](Self::pixel_to_plane)'s
+    /// second, lane by lane).
+    #[inline(always)]
+    pub fn plane_vs<const N: usize>(&self, y: &[f64; N]) -> [f64; N] {
+        let w = &self.window;
+        let (height, plane_h) = (f64::from(self.height), w.height());
+        y.map(|y| w.top - plane_h * (y / height))
+    }
+
+    /// The rays through image-plane points (`su[i]`, `sv[i]`) ([`plane_us`](Self::plane_us),
+    /// [`plane_vs`](Self::plane_vs)), lanes last: the rest of [`Camera::rays`].
+    #[inline(always)]
+    pub fn rays_through<const N: usize>(&self, su: &[f64; N], sv: &[f64; N]) -> RayRows<N> {
         let Frame { u, v, w: back, .. } = self.frame;
         let mut out = RayRows {
             origin: [[0.0; N]; 3],

@@ -336,44 +336,69 @@ fn tile_in_packets<R: Real>(
             let (x0, y0) = (tile.x0 + bx, tile.y0 + by);
             // Every lane's position, as whole rows (lanes past the block's pixels are not
             // traced).
+            let (cols, rows) = (&BLOCK_COLUMN[w as usize], &BLOCK_ROW[w as usize]);
             let mut px = [0.0; PACKET];
             let mut py = [0.0; PACKET];
-            for (p, (px, py)) in px.iter_mut().zip(&mut py).enumerate() {
-                let p = p as u32;
-                (*px, *py) = (f64::from(x0 + p % w), f64::from(y0 + p / w));
+            for p in 0..PACKET {
+                (px[p], py[p]) = (f64::from(x0 + cols[p]), f64::from(y0 + rows[p]));
             }
             if n > 1 {
-                for p in 0..len as u32 {
-                    sampling.offsets(x0 + p % w, y0 + p / w, &mut offsets[p as usize]);
+                for p in 0..len {
+                    sampling.offsets(x0 + cols[p], y0 + rows[p], &mut offsets[p]);
                 }
             }
             let mut sums = [Rgb::ZERO; PACKET];
             let (mut xs, mut ys) = ([0.0; PACKET], [0.0; PACKET]);
             for s in 0..n {
-                if n == 1 {
+                let rays = if n == 1 {
+                    // Pixel centres: their plane coordinates per column and per row (a
+                    // division each), then looked up for every lane.
                     let [dx, dy] = CENTRE;
-                    xs = px.map(|x| x + dx);
-                    ys = py.map(|y| y + dy);
+                    let us = camera.plane_us(&[0, 1, 2, 3].map(|c| f64::from(x0 + c) + dx));
+                    let vs = camera.plane_vs(&[0, 1, 2, 3].map(|r| f64::from(y0 + r) + dy));
+                    let su = cols.map(|c| us[c as usize]);
+                    let sv = rows.map(|r| vs[(r as usize).min(3)]);
+                    camera.rays_through(&su, &sv)
                 } else {
                     for p in 0..len {
                         let [dx, dy] = offsets[p][s];
                         xs[p] = px[p] + dx;
                         ys[p] = py[p] + dy;
                     }
-                }
-                let rays = camera.rays(&xs, &ys);
+                    camera.rays(&xs, &ys)
+                };
                 integrator.primary_packet(&rays, len, &mut colors, counts);
                 for (sum, &c) in sums.iter_mut().zip(&colors[..len]) {
                     *sum += c;
                 }
             }
             for (p, &sum) in sums[..len].iter().enumerate() {
-                let i = tile.index(bx + p as u32 % w, by + p as u32 / w);
+                let i = tile.index(bx + cols[p], by + rows[p]);
                 // x / 1 is x: one sample skips the division.
                 out[i] = rgb32(if n > 1 { sum / n as f64 } else { sum });
             }
         }
     }
+}
+
+/// Per block width `w` (1 to 4), lane `p`'s column `p % w` and row `p / w` in its block: looked
+/// up rather than divided, since integer division costs more than the lookups' whole rows.
+const BLOCK_COLUMN: [[u32; PACKET]; 5] = block_positions(false);
+/// See [`BLOCK_COLUMN`].
+const BLOCK_ROW: [[u32; PACKET]; 5] = block_positions(true);
+
+const fn block_positions(rows: bool) -> [[u32; PACKET]; 5] {
+    let mut out = [[0; PACKET]; 5];
+    let mut w = 1;
+    while w < 5 {
+        let mut p = 0;
+        while p < PACKET {
+            out[w][p] = if rows { p / w } else { p % w } as u32;
+            p += 1;
+        }
+        w += 1;
+    }
+    out
 }
 
 /// The colour of full-image pixel (x, y): the mean of its samples, summed in sample order (a box
