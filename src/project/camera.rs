@@ -348,7 +348,13 @@ impl Camera {
     pub fn plane_us<const N: usize>(&self, x: &[f64; N]) -> [f64; N] {
         let w = &self.window;
         let (width, plane_w) = (f64::from(self.width), w.width());
-        x.map(|x| w.left + plane_w * (x / width))
+        // Loops, not `map`: a closure would not be inlined into a caller's dispatched
+        // (AVX-512/AVX2) compilation.
+        let mut su = [0.0; N];
+        for (su, &x) in su.iter_mut().zip(x) {
+            *su = w.left + plane_w * (x / width);
+        }
+        su
     }
 
     /// The image-plane coordinate v of rows `y` ([`pixel_to_plane`](Self::pixel_to_plane)'s
@@ -357,7 +363,11 @@ impl Camera {
     pub fn plane_vs<const N: usize>(&self, y: &[f64; N]) -> [f64; N] {
         let w = &self.window;
         let (height, plane_h) = (f64::from(self.height), w.height());
-        y.map(|y| w.top - plane_h * (y / height))
+        let mut sv = [0.0; N];
+        for (sv, &y) in sv.iter_mut().zip(y) {
+            *sv = w.top - plane_h * (y / height);
+        }
+        sv
     }
 
     /// The rays through image-plane points (`su[i]`, `sv[i]`) ([`plane_us`](Self::plane_us),

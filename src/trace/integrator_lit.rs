@@ -101,7 +101,11 @@ pub(super) fn add_lit_terms(
     let mut r_dot_v = [0.0; PACKET];
     for (l, rv) in r_dot_v.iter_mut().enumerate() {
         let s = 2.0 * ndl[l];
-        let r = [0, 1, 2].map(|a| s * n[a][l] - inc.toward[a][l]);
+        let r = [
+            s * n[0][l] - inc.toward[0][l],
+            s * n[1][l] - inc.toward[1][l],
+            s * n[2][l] - inc.toward[2][l],
+        ];
         *rv = r[0] * v[0][l] + r[1] * v[1][l] + r[2] * v[2][l];
     }
     // The power only where a highlight is added.

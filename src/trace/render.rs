@@ -354,10 +354,17 @@ fn tile_in_packets<R: Real>(
                     // Pixel centres: their plane coordinates per column and per row (a
                     // division each), then looked up for every lane.
                     let [dx, dy] = CENTRE;
-                    let us = camera.plane_us(&[0, 1, 2, 3].map(|c| f64::from(x0 + c) + dx));
-                    let vs = camera.plane_vs(&[0, 1, 2, 3].map(|r| f64::from(y0 + r) + dy));
-                    let su = cols.map(|c| us[c as usize]);
-                    let sv = rows.map(|r| vs[(r as usize).min(3)]);
+                    let (mut cx, mut cy) = ([0.0; SIDE as usize], [0.0; SIDE as usize]);
+                    for (i, (cx, cy)) in cx.iter_mut().zip(&mut cy).enumerate() {
+                        let i = i as u32;
+                        (*cx, *cy) = (f64::from(x0 + i) + dx, f64::from(y0 + i) + dy);
+                    }
+                    let (us, vs) = (camera.plane_us(&cx), camera.plane_vs(&cy));
+                    let (mut su, mut sv) = ([0.0; PACKET], [0.0; PACKET]);
+                    for p in 0..PACKET {
+                        su[p] = us[cols[p] as usize];
+                        sv[p] = vs[(rows[p] as usize).min(SIDE as usize - 1)];
+                    }
                     camera.rays_through(&su, &sv)
                 } else {
                     for p in 0..len {

@@ -137,5 +137,6 @@ impl<R: Real> Bvh<R> {
 /// `v` in every lane.
 #[inline(always)]
 fn splat_rows<R: Real>(v: R::V) -> Rows<R, PACKET> {
-    v.to_array().map(|c| [c; PACKET])
+    let [x, y, z] = v.to_array();
+    [[x; PACKET], [y; PACKET], [z; PACKET]]
 }
