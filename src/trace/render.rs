@@ -334,14 +334,9 @@ fn tile_in_packets<R: Real>(
             let (w, h) = (SIDE.min(tile.width - bx), SIDE.min(tile.height - by));
             let len = (w * h) as usize;
             let (x0, y0) = (tile.x0 + bx, tile.y0 + by);
-            // Every lane's position, as whole rows (lanes past the block's pixels are not
+            // Lane p's column and row in the block (lanes past the block's pixels are not
             // traced).
             let (cols, rows) = (&BLOCK_COLUMN[w as usize], &BLOCK_ROW[w as usize]);
-            let mut px = [0.0; PACKET];
-            let mut py = [0.0; PACKET];
-            for p in 0..PACKET {
-                (px[p], py[p]) = (f64::from(x0 + cols[p]), f64::from(y0 + rows[p]));
-            }
             if n > 1 {
                 for p in 0..len {
                     sampling.offsets(x0 + cols[p], y0 + rows[p], &mut offsets[p]);
@@ -361,16 +356,19 @@ fn tile_in_packets<R: Real>(
                     }
                     let (us, vs) = (camera.plane_us(&cx), camera.plane_vs(&cy));
                     let (mut su, mut sv) = ([0.0; PACKET], [0.0; PACKET]);
+                    // The mask keeps the lookups in bounds without a check (SIDE is a power of
+                    // two; only untraced lanes of a narrow block have rows past it).
+                    let last = SIDE as usize - 1;
                     for p in 0..PACKET {
-                        su[p] = us[cols[p] as usize];
-                        sv[p] = vs[(rows[p] as usize).min(SIDE as usize - 1)];
+                        su[p] = us[cols[p] as usize & last];
+                        sv[p] = vs[rows[p] as usize & last];
                     }
                     camera.rays_through(&su, &sv)
                 } else {
                     for p in 0..len {
                         let [dx, dy] = offsets[p][s];
-                        xs[p] = px[p] + dx;
-                        ys[p] = py[p] + dy;
+                        xs[p] = f64::from(x0 + cols[p]) + dx;
+                        ys[p] = f64::from(y0 + rows[p]) + dy;
                     }
                     camera.rays(&xs, &ys)
                 };
