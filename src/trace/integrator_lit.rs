@@ -50,9 +50,10 @@ impl MaterialRows {
             let m = &materials[first as usize];
             let kd = m.diffuse.unwrap_or(DVec3::ZERO).to_array();
             let (ks, ns) = m.highlight.unwrap_or((DVec3::ZERO, 0.0));
-            for a in 0..3 {
-                rows.kd[a] = [kd[a]; PACKET];
-                rows.ks[a] = [ks.to_array()[a]; PACKET];
+            let ks = ks.to_array();
+            for (a, (kd_row, ks_row)) in rows.kd.iter_mut().zip(&mut rows.ks).enumerate() {
+                *kd_row = [kd[a]; PACKET];
+                *ks_row = [ks[a]; PACKET];
             }
             rows.ns = [ns; PACKET];
             rows.highlight = if m.highlight.is_some() { mask } else { 0 };
@@ -118,6 +119,7 @@ pub(super) fn add_lit_terms(
     for l in lanes_of(shine) {
         power[l] = r_dot_v[l].powf(m.ns[l]);
     }
+    #[allow(clippy::needless_range_loop)] // an axis and a lane index six rows
     for a in 0..3 {
         for l in 0..PACKET {
             let diffuse = m.kd[a][l] * ndl[l];

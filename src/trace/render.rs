@@ -344,6 +344,7 @@ fn tile_in_packets<R: Real>(
             }
             let mut sums = [Rgb::ZERO; PACKET];
             let (mut xs, mut ys) = ([0.0; PACKET], [0.0; PACKET]);
+            #[allow(clippy::needless_range_loop)] // sample s of every lane's offsets
             for s in 0..n {
                 let rays = if n == 1 {
                     // Pixel centres: their plane coordinates per column and per row (a
