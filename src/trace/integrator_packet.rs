@@ -129,8 +129,8 @@ impl<R: Real> Integrator<'_, R> {
             let Some(i) = light.incidence(DVec3::ZERO) else {
                 return;
             };
-            inc.toward = splat::<f64>(i.toward);
-            inc.intensity = splat::<f64>(i.intensity);
+            inc.toward = lanes::splat::<f64, PACKET>(i.toward);
+            inc.intensity = lanes::splat::<f64, PACKET>(i.intensity);
             inc.n_dot_l = lanes::dot(n, &inc.toward);
             for (l, t_max) in t_max.iter_mut().enumerate() {
                 let on = lit >> l & 1 != 0 && inc.n_dot_l[l] > 0.0;
@@ -141,7 +141,7 @@ impl<R: Real> Integrator<'_, R> {
                 return;
             }
             let toward = R::V::from_dvec3(i.toward);
-            let origins = offset_origins(&hits.surface, &splat(toward));
+            let origins = offset_origins(&hits.surface, &lanes::splat(toward));
             RayPacket::parallel(&origins, toward, len)
         } else {
             let p = lanes::to_f64(&hits.surface.p);
@@ -176,13 +176,6 @@ impl<R: Real> Integrator<'_, R> {
         }
         add_lit_terms(m, n, v, &inc, visible, sums);
     }
-}
-
-/// `v` in every lane.
-#[inline(always)]
-fn splat<R: Real>(v: R::V) -> Rows<R, PACKET> {
-    let [x, y, z] = v.to_array();
-    [[x; PACKET], [y; PACKET], [z; PACKET]]
 }
 
 /// Per lane, the shading normal `shading` turned to face against the unit direction `d`, as

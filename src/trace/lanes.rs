@@ -34,6 +34,13 @@ pub fn dot<R: Real, const N: usize>(a: &Rows<R, N>, b: &Rows<R, N>) -> [R; N] {
     out
 }
 
+/// `v` in every lane.
+#[inline(always)]
+pub fn splat<R: Real, const N: usize>(v: R::V) -> Rows<R, N> {
+    let [x, y, z] = v.to_array();
+    [[x; N], [y; N], [z; N]]
+}
+
 /// Lane `l` of `rows` as a vector.
 #[inline(always)]
 pub fn lane<R: Real, const N: usize>(rows: &Rows<R, N>, l: usize) -> R::V {

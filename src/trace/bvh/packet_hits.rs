@@ -10,7 +10,7 @@ use super::{Bvh, PACKET, Primitive, RayPacket, TraversalCounts};
 use crate::trace::geom::triangle::complete_lanes;
 use crate::trace::geom::{SurfaceHit, SurfaceRows};
 use crate::trace::lanes::{self, Rows};
-use crate::trace::real::{Real, Vector};
+use crate::trace::real::Real;
 use crate::trace::scene::MaterialId;
 
 /// The closest hits of a packet's rays: lane `l` answers ray `l` with the bits of
@@ -90,9 +90,9 @@ impl<R: Real> Bvh<R> {
                 // as below, the completion's row loads wait on store forwarding: on the course
                 // dragon this path took the completion from ~8.5 to ~4 ms of a 1080p render.
                 for v in 0..3 {
-                    p[v] = splat_rows(tri.p[v]);
+                    p[v] = lanes::splat(tri.p[v]);
                     if let Some(normals) = &tri.n {
-                        n[v] = splat_rows(normals[v]);
+                        n[v] = lanes::splat(normals[v]);
                         smooth = true;
                     }
                 }
@@ -132,11 +132,4 @@ impl<R: Real> Bvh<R> {
         }
         out
     }
-}
-
-/// `v` in every lane.
-#[inline(always)]
-fn splat_rows<R: Real>(v: R::V) -> Rows<R, PACKET> {
-    let [x, y, z] = v.to_array();
-    [[x; PACKET], [y; PACKET], [z; PACKET]]
 }
