@@ -308,11 +308,8 @@ impl Camera {
 
     /// Image-plane coordinates of a continuous pixel position (column `x`, row `y` from the top).
     pub fn pixel_to_plane(&self, pixel: DVec2) -> DVec2 {
-        let w = &self.window;
-        DVec2::new(
-            w.left + w.width() * (pixel.x / f64::from(self.width)),
-            w.top - w.height() * (pixel.y / f64::from(self.height)),
-        )
+        let ([u], [v]) = (self.plane_us(&[pixel.x]), self.plane_vs(&[pixel.y]));
+        DVec2::new(u, v)
     }
 
     /// Continuous pixel position of image-plane coordinates (the inverse of
@@ -341,8 +338,8 @@ impl Camera {
         self.rays_through(&self.plane_us(x), &self.plane_vs(y))
     }
 
-    /// The image-plane coordinate u of columns `x` ([`pixel_to_plane`](Self::pixel_to_plane)'s
-    /// first, lane by lane). It depends on the column alone, so a block of pixel centres needs
+    /// The image-plane coordinate u of columns `x` (lane by lane; `pixel_to_plane` is its
+    /// one-lane case). It depends on the column alone, so a block of pixel centres needs
     /// one per column rather than one per pixel (each costs a division).
     #[inline(always)]
     pub fn plane_us<const N: usize>(&self, x: &[f64; N]) -> [f64; N] {
@@ -357,8 +354,7 @@ impl Camera {
         su
     }
 
-    /// The image-plane coordinate v of rows `y` ([`pixel_to_plane`](Self::pixel_to_plane)'s
-    /// second, lane by lane).
+    /// The image-plane coordinate v of rows `y` (lane by lane, as [`plane_us`](Self::plane_us)).
     #[inline(always)]
     pub fn plane_vs<const N: usize>(&self, y: &[f64; N]) -> [f64; N] {
         let w = &self.window;

@@ -45,8 +45,12 @@ impl MaterialRows {
             return rows;
         }
         let first = ids[mask.trailing_zeros() as usize];
-        let shared = lanes_of(mask).all(|l| ids[l] == first);
-        if shared {
+        // A plain loop: `Iterator::all` stays out of the dispatched compilations.
+        let mut differ = 0u32;
+        for (l, &id) in ids.iter().enumerate() {
+            differ |= u32::from(id != first) << l;
+        }
+        if differ & mask == 0 {
             let m = &materials[first as usize];
             let kd = m.diffuse.unwrap_or(DVec3::ZERO).to_array();
             let (ks, ns) = m.highlight.unwrap_or((DVec3::ZERO, 0.0));

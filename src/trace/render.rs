@@ -343,7 +343,6 @@ fn tile_in_packets<R: Real>(
                 }
             }
             let mut sums = [Rgb::ZERO; PACKET];
-            let (mut xs, mut ys) = ([0.0; PACKET], [0.0; PACKET]);
             #[allow(clippy::needless_range_loop)] // sample s of every lane's offsets
             for s in 0..n {
                 let rays = if n == 1 {
@@ -366,6 +365,7 @@ fn tile_in_packets<R: Real>(
                     }
                     camera.rays_through(&su, &sv)
                 } else {
+                    let (mut xs, mut ys) = ([0.0; PACKET], [0.0; PACKET]);
                     for p in 0..len {
                         let [dx, dy] = offsets[p][s];
                         xs[p] = f64::from(x0 + cols[p]) + dx;

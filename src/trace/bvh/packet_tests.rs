@@ -240,6 +240,64 @@ fn random_and_coherent<R: Real>() {
     }
 }
 
+/// A camera over a quad of two large triangles (with and without vertex normals that vary):
+/// packets wholly on one triangle (the completion's whole-row path), packets across the shared
+/// diagonal and packets partly off the quad (the lane-by-lane path) complete exactly as single
+/// rays do.
+fn one_and_two_triangle_packets<R: Real>() {
+    let c = [
+        DVec3::new(-2.0, -1.5, 0.0),
+        DVec3::new(2.5, -1.5, 0.2),
+        DVec3::new(2.5, 1.5, -0.1),
+        DVec3::new(-2.0, 1.5, 0.0),
+    ];
+    let normals = [
+        DVec3::new(0.1, 0.0, 1.0).normalize(),
+        DVec3::new(0.0, 0.2, 1.0).normalize(),
+        DVec3::new(-0.3, 0.1, 1.0).normalize(),
+        DVec3::Z,
+    ];
+    for smooth in [false, true] {
+        let tri = |i: [usize; 3], m: u32| {
+            Primitive::Triangle(TriangleGeom {
+                p: i.map(|k| R::V::from_dvec3(c[k])),
+                n: smooth.then(|| i.map(|k| R::V::from_dvec3(normals[k]))),
+                material: m,
+            })
+        };
+        let bvh = Bvh::<R>::from_primitives(vec![tri([0, 1, 2], 3), tri([0, 2, 3], 5)]);
+        let rays = camera_rays::<R>(DVec3::new(0.1, 0.0, 4.0), 40, 32, 0.45);
+        let (mut whole, mut mixed) = (0, 0);
+        let mut counts = TraversalCounts::default();
+        for packet in rays.chunks(PACKET) {
+            let hits = bvh.closest_hit_packet(&lane_wise(packet), R::INFINITY, &mut counts);
+            let lone: Vec<_> = packet
+                .iter()
+                .map(|ray| bvh.closest_hit(ray, R::INFINITY, &mut counts))
+                .collect();
+            for (l, want) in lone.iter().enumerate() {
+                assert_eq!(hits.get(l), *want, "lane {l}, smooth {smooth}");
+            }
+            let materials: Vec<_> = lone.iter().map(|h| h.map(|h| h.material)).collect();
+            if materials.iter().all(|&m| m == Some(3)) || materials.iter().all(|&m| m == Some(5)) {
+                whole += 1;
+            } else if materials.iter().any(Option::is_some) {
+                mixed += 1;
+            }
+        }
+        assert!(
+            whole >= 20 && mixed >= 10,
+            "{whole} whole, {mixed} mixed packets"
+        );
+    }
+}
+
+#[test]
+fn packets_on_one_triangle_complete_as_single_rays_do() {
+    one_and_two_triangle_packets::<f32>();
+    one_and_two_triangle_packets::<f64>();
+}
+
 #[test]
 fn packets_find_what_single_rays_find_on_random_and_coherent_rays() {
     random_and_coherent::<f32>();
