@@ -12,7 +12,7 @@
 use glam::DVec3;
 
 use crate::trace::bvh::PACKET;
-use crate::trace::lanes::{Rows, lanes_of};
+use crate::trace::lanes::{Rows, lanes_of, splat};
 use crate::trace::plan::MaterialPlan;
 use crate::trace::scene::MaterialId;
 
@@ -31,18 +31,23 @@ pub(super) struct MaterialRows {
 }
 
 impl MaterialRows {
-    /// The materials of the lanes of `mask`, lane `l` using `materials[ids[l]]` (other lanes
-    /// are zero and have no highlight).
+    /// Every lane zero, without a highlight.
     #[inline(always)]
-    pub(super) fn new(materials: &[MaterialPlan], ids: &[MaterialId; PACKET], mask: u32) -> Self {
-        let mut rows = MaterialRows {
+    fn zero() -> Self {
+        MaterialRows {
             kd: [[0.0; PACKET]; 3],
             ks: [[0.0; PACKET]; 3],
             ns: [0.0; PACKET],
             highlight: 0,
-        };
+        }
+    }
+
+    /// The materials of the lanes of `mask`, lane `l` using `materials[ids[l]]` (other lanes
+    /// are zero and have no highlight).
+    #[inline(always)]
+    pub(super) fn new(materials: &[MaterialPlan], ids: &[MaterialId; PACKET], mask: u32) -> Self {
         if mask == 0 {
-            return rows;
+            return MaterialRows::zero();
         }
         let first = ids[mask.trailing_zeros() as usize];
         // A plain loop: `Iterator::all` stays out of the dispatched compilations.
@@ -51,18 +56,17 @@ impl MaterialRows {
             differ |= u32::from(id != first) << l;
         }
         if differ & mask == 0 {
+            // Built from whole rows, with nothing cleared first.
             let m = &materials[first as usize];
-            let kd = m.diffuse.unwrap_or(DVec3::ZERO).to_array();
             let (ks, ns) = m.highlight.unwrap_or((DVec3::ZERO, 0.0));
-            let ks = ks.to_array();
-            for (a, (kd_row, ks_row)) in rows.kd.iter_mut().zip(&mut rows.ks).enumerate() {
-                *kd_row = [kd[a]; PACKET];
-                *ks_row = [ks[a]; PACKET];
-            }
-            rows.ns = [ns; PACKET];
-            rows.highlight = if m.highlight.is_some() { mask } else { 0 };
-            return rows;
+            return MaterialRows {
+                kd: splat::<f64, PACKET>(m.diffuse.unwrap_or(DVec3::ZERO)),
+                ks: splat::<f64, PACKET>(ks),
+                ns: [ns; PACKET],
+                highlight: if m.highlight.is_some() { mask } else { 0 },
+            };
         }
+        let mut rows = MaterialRows::zero();
         for l in lanes_of(mask) {
             let m = &materials[ids[l] as usize];
             let kd = m.diffuse.unwrap_or(DVec3::ZERO).to_array();
@@ -134,8 +138,10 @@ pub(super) fn add_lit_terms(
                 diffuse
             };
             let lit = inc.intensity[a][l] * term;
-            let sum = sums[a][l] + lit;
-            sums[a][l] = if mask >> l & 1 != 0 { sum } else { sums[a][l] };
+            // Adding −0 leaves every value as it is (−0 and NaN included), so lanes outside
+            // `mask` keep their bits without `if on { sum } else { old }`, which compiles to a
+            // masked store (slow on AMD Zen 1).
+            sums[a][l] += if mask >> l & 1 != 0 { lit } else { -0.0 };
         }
     }
 }

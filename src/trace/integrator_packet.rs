@@ -115,23 +115,23 @@ impl<R: Real> Integrator<'_, R> {
         sums: &mut Rows<f64, PACKET>,
         counts: &mut RayCounts,
     ) {
-        let mut inc = IncidentRows {
-            toward: [[0.0; PACKET]; 3],
-            intensity: [[0.0; PACKET]; 3],
-            n_dot_l: [0.0; PACKET],
-        };
         // The lanes that cast a shadow ray (the light delivers something and faces them), and
         // each lane's limit (−∞: not cast).
         let mut cast = 0u32;
         let mut t_max = [R::NEG_INFINITY; PACKET];
-        let rays = if light.is_uniform() {
+        // Each branch builds its incidence rows whole (the uniform one from splats, with
+        // nothing cleared first).
+        let (rays, inc) = if light.is_uniform() {
             // The same incidence everywhere: the origins offset lane-wise, one direction.
             let Some(i) = light.incidence(DVec3::ZERO) else {
                 return;
             };
-            inc.toward = lanes::splat::<f64, PACKET>(i.toward);
-            inc.intensity = lanes::splat::<f64, PACKET>(i.intensity);
-            inc.n_dot_l = lanes::dot(n, &inc.toward);
+            let toward = lanes::splat::<f64, PACKET>(i.toward);
+            let inc = IncidentRows {
+                n_dot_l: lanes::dot(n, &toward),
+                toward,
+                intensity: lanes::splat::<f64, PACKET>(i.intensity),
+            };
             for (l, t_max) in t_max.iter_mut().enumerate() {
                 let on = lit >> l & 1 != 0 && inc.n_dot_l[l] > 0.0;
                 cast |= u32::from(on) << l;
@@ -142,8 +142,13 @@ impl<R: Real> Integrator<'_, R> {
             }
             let toward = R::V::from_dvec3(i.toward);
             let origins = offset_origins(&hits.surface, &lanes::splat(toward));
-            RayPacket::parallel(&origins, toward, len)
+            (RayPacket::parallel(&origins, toward, len), inc)
         } else {
+            let mut inc = IncidentRows {
+                toward: [[0.0; PACKET]; 3],
+                intensity: [[0.0; PACKET]; 3],
+                n_dot_l: [0.0; PACKET],
+            };
             let p = lanes::to_f64(&hits.surface.p);
             let zero = [[R::ZERO; PACKET]; 3];
             let (mut origin, mut to) = (zero, zero);
@@ -164,7 +169,7 @@ impl<R: Real> Integrator<'_, R> {
             if cast == 0 {
                 return;
             }
-            RayPacket::new(&origin, &to, len)
+            (RayPacket::new(&origin, &to, len), inc)
         };
         counts.shadow += u64::from(cast.count_ones());
         let blocked = self

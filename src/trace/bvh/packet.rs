@@ -409,6 +409,10 @@ impl<R: Real> LeafVisit<R> for Closest<'_, R> {
             }
             for i in 0..usize::from(lf.triangles) {
                 let hits = self.lanes.triangle(&bvh.packs[leaf], i, &below);
+                // Most of a leaf's triangles are hit by no lane: nothing to fold in.
+                if finite_lanes(&hits.t) == 0 {
+                    continue;
+                }
                 let index = (first + i) as u32;
                 // A finite distance is below the lane's limit, so at most its best distance:
                 // it wins by being less, or by a lower index on a tie (any index beats

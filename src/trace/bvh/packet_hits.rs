@@ -58,48 +58,55 @@ impl<R: Real> Bvh<R> {
     /// Complete the packet's hits `best`: triangles lane-wise, spheres one by one.
     #[inline(always)]
     fn complete_packet(&self, rays: &RayPacket<R>, best: &PacketBest<R>) -> PacketHits<R> {
-        let zero: Rows<R, PACKET> = [[R::ZERO; PACKET]; 3];
-        let (mut p, mut n) = ([zero; 3], [zero; 3]);
-        let mut out = PacketHits {
-            mask: 0,
-            t: [R::INFINITY; PACKET],
-            surface: SurfaceRows::zero(),
-            material: [0; PACKET],
-        };
-        let mut spheres = 0u32;
-        let mut smooth = false;
+        let mut mask = 0u32;
+        let mut t = [R::INFINITY; PACKET];
         // Which lanes hit, and whether they all hit one primitive (most blocks of a floor or
         // of a large triangle), branch-free.
         for (l, &index) in best.index.iter().enumerate() {
-            out.mask |= u32::from(index != NO_HIT) << l;
-            out.t[l] = if index != NO_HIT {
+            mask |= u32::from(index != NO_HIT) << l;
+            t[l] = if index != NO_HIT {
                 best.t[l]
             } else {
                 R::INFINITY
             };
         }
         // NO_HIT (no primitive) when no lane hit.
-        let first = best.index[(out.mask.trailing_zeros() as usize).min(PACKET - 1)];
+        let first = best.index[(mask.trailing_zeros() as usize).min(PACKET - 1)];
         let mut differ = 0u32;
         for (l, &index) in best.index.iter().enumerate() {
             differ |= u32::from(index != NO_HIT && index != first) << l;
         }
-        match self.primitives.get(first as usize) {
+        let zero: Rows<R, PACKET> = [[R::ZERO; PACKET]; 3];
+        let mut spheres = 0u32;
+        // Each branch builds only the rows it fills, so the one-triangle path clears nothing.
+        let (surface, material) = match self.primitives.get(first as usize) {
             Some(Primitive::Triangle(tri)) if differ == 0 => {
                 // One triangle: its vertices in every lane as whole rows. Stored lane by lane,
                 // as below, the completion's row loads wait on store forwarding: on the course
                 // dragon this path took the completion from ~8.5 to ~4 ms of a 1080p render.
-                for v in 0..3 {
-                    p[v] = lanes::splat(tri.p[v]);
-                    if let Some(normals) = &tri.n {
-                        n[v] = lanes::splat(normals[v]);
-                        smooth = true;
+                let p = [
+                    lanes::splat(tri.p[0]),
+                    lanes::splat(tri.p[1]),
+                    lanes::splat(tri.p[2]),
+                ];
+                let surface = match &tri.n {
+                    Some(normals) => {
+                        let n = [
+                            lanes::splat(normals[0]),
+                            lanes::splat(normals[1]),
+                            lanes::splat(normals[2]),
+                        ];
+                        complete_lanes(&p, Some(&n), &best.b)
                     }
-                }
-                out.material = [tri.material; PACKET];
+                    None => complete_lanes(&p, None, &best.b),
+                };
+                (surface, [tri.material; PACKET])
             }
             _ => {
-                for l in lanes::lanes_of(out.mask) {
+                let (mut p, mut n) = ([zero; 3], [zero; 3]);
+                let mut material = [0; PACKET];
+                let mut smooth = false;
+                for l in lanes::lanes_of(mask) {
                     match &self.primitives[best.index[l] as usize] {
                         Primitive::Triangle(tri) => {
                             for v in 0..3 {
@@ -109,19 +116,28 @@ impl<R: Real> Bvh<R> {
                                     smooth = true;
                                 }
                             }
-                            out.material[l] = tri.material;
+                            material[l] = tri.material;
                         }
                         Primitive::Sphere(_) => spheres |= 1 << l,
                     }
                 }
+                // Only when some lane hit a triangle (a block beside the scene has none).
+                // Lanes without a triangle are all zero (or a sphere's barycentrics,
+                // meaningless): their results are ignored or overwritten.
+                let surface = if mask & !spheres != 0 {
+                    complete_lanes(&p, smooth.then_some(&n), &best.b)
+                } else {
+                    SurfaceRows::zero()
+                };
+                (surface, material)
             }
-        }
-        // Only when some lane hit a triangle (a block beside the scene has none). Lanes without
-        // a triangle are all zero (or a sphere's barycentrics, meaningless): their results are
-        // ignored or overwritten.
-        if out.mask & !spheres != 0 {
-            out.surface = complete_lanes(&p, smooth.then_some(&n), &best.b);
-        }
+        };
+        let mut out = PacketHits {
+            mask,
+            t,
+            surface,
+            material,
+        };
         for l in lanes::lanes_of(spheres) {
             if let Primitive::Sphere(s) = &self.primitives[best.index[l] as usize] {
                 let ray = rays.ray(l);

@@ -276,9 +276,8 @@ pub fn sheared_lanes<R: Real, const N: usize>(
         let delta_t =
             three * (gamma3 * max_e * max_zt + delta_e * max_zt + delta_z * max_e) * inv_det.abs();
         let miss = !inside[l] | behind_neg | behind_pos | (t <= delta_t) | (t >= t_max);
-        if !miss {
-            out.t[l] = t;
-        }
+        // A select, not a conditional store (a masked store, slow on AMD Zen 1).
+        out.t[l] = if miss { R::INFINITY } else { t };
         out.b[0][l] = e0 * inv_det;
         out.b[1][l] = e1 * inv_det;
         out.b[2][l] = e2 * inv_det;
