@@ -258,8 +258,9 @@ def main():
                               f"mitsuba {1 + e_hits / pixels:.3f}; lit share mitsuba " + ", ".join(
                                   f"{v} {got[(v, t)]['lit_share']:.4f}" for v in variants))
                 print(" ".join(line), flush=True)
-            print(f"  ours: BVH build {rep['bvh_build_ms']:.1f} ms "
-                  f"({rep['bvh_build_ns_per_triangle']:.0f} ns/triangle, 1 thread), "
+            builds = ", ".join(f"{r['bvh_build_ms']:.1f} ms on {r['threads']} thread(s)"
+                               for r in rep["rows"])
+            print(f"  ours: BVH build {builds}, "
                   f"{rep['bvh_bytes_per_triangle']:.1f} bytes/triangle; "
                   f"rays/sample shaded {rep['rows'][0]['shade']['rays_per_sample']:.2f}")
             print("  medians over rounds:")

@@ -130,8 +130,21 @@ fn render_in<R: Real>(scene: &Scene, opts: &RenderOptions<'_>) -> Result<Rendere
     let start = Instant::now();
     let plan = Plan::new(scene).with_sampling(opts.sampling);
     let plan_time = start.elapsed();
+    // The pool first: the BVH is built on it too, so `threads` bounds the whole render.
+    let pool = match opts.threads {
+        None => None,
+        Some(threads) => Some(
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .map_err(|e| RenderError::Threads {
+                    threads,
+                    message: e.to_string(),
+                })?,
+        ),
+    };
     let start = Instant::now();
-    let bvh = Bvh::<R>::build(scene);
+    let bvh = on_pool(pool.as_ref(), || Bvh::<R>::build(scene));
     let bvh_time = start.elapsed();
     let (w, h) = (scene.film.width, scene.film.height);
     let region = match opts.region {
@@ -162,17 +175,7 @@ fn render_in<R: Real>(scene: &Scene, opts: &RenderOptions<'_>) -> Result<Rendere
             opts.single_rays,
         )
     };
-    let (pixels, counts) = match opts.threads {
-        None => trace(),
-        Some(threads) => rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .map_err(|e| RenderError::Threads {
-                threads,
-                message: e.to_string(),
-            })?
-            .install(trace),
-    };
+    let (pixels, counts) = on_pool(pool.as_ref(), trace);
     let trace_time = start.elapsed();
     Ok(Rendered {
         film: Film::from_pixels(region.width(), region.height(), pixels),
@@ -191,6 +194,14 @@ fn render_in<R: Real>(scene: &Scene, opts: &RenderOptions<'_>) -> Result<Rendere
         bvh_bytes: bvh.memory_bytes(),
         plan,
     })
+}
+
+/// `f` run on `pool`, or on rayon's global pool without one.
+fn on_pool<T: Send>(pool: Option<&rayon::ThreadPool>, f: impl FnOnce() -> T + Send) -> T {
+    match pool {
+        Some(pool) => pool.install(f),
+        None => f(),
+    }
 }
 
 /// Trace every tile of `region` in parallel, straight into the region's row-major pixels: the

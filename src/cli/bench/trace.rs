@@ -96,6 +96,8 @@ fn parse_size(s: &str) -> Result<FilmSize, String> {
 #[derive(Debug, serde::Serialize)]
 struct ThreadRow {
     threads: usize,
+    /// Median of three BVH builds on this many threads (the same tree on any).
+    bvh_build_ms: f64,
     closest_hit: Timing,
     mrays_per_s: f64,
     /// Median CPU milliseconds of the worker threads per timed cast: on a machine shared with
@@ -109,8 +111,8 @@ struct ShadeRow {
     /// Trace time only (the BVH build is reported apart, as Mitsuba's scene load is).
     trace: Timing,
     msamples_per_s: f64,
-    /// Median CPU milliseconds of the render's worker threads per timed render (the trace
-    /// phase: the BVH is built on the calling thread).
+    /// Median CPU milliseconds of the render's worker threads per timed render, less a BVH
+    /// build's on as many threads: the trace phase's.
     cpu_ms: Option<f64>,
     rays_per_sample: f64,
 }
@@ -150,16 +152,7 @@ fn measure<R: Real>(
     scene: &Scene,
     rays: &[RayF32],
 ) -> anyhow::Result<ExitCode> {
-    // Build time: the median of three builds (single-threaded).
-    let mut build_ms = Vec::new();
-    let mut bvh = None;
-    for _ in 0..3 {
-        let start = Instant::now();
-        bvh = Some(Bvh::<R>::build(scene));
-        build_ms.push(start.elapsed().as_secs_f64() * 1e3);
-    }
-    let bvh = bvh.expect("three builds");
-    build_ms.sort_by(f64::total_cmp);
+    let bvh = Bvh::<R>::build(scene);
     let triangles = bvh.primitive_count();
     let mut summary = CastSummary::default();
     let mut rows = Vec::new();
@@ -171,6 +164,15 @@ fn measure<R: Real>(
     };
     for &threads in &args.threads {
         let pool = pool(Some(threads))?;
+        // Build time on this pool: the median of three builds, and their CPU time.
+        let (mut build_ms, mut build_cpu) = (Vec::new(), Vec::new());
+        for _ in 0..3 {
+            let (start, before) = (Instant::now(), process_cpu_s());
+            pool.install(|| Bvh::<R>::build(scene));
+            build_ms.push(start.elapsed().as_secs_f64() * 1e3);
+            build_cpu.push(cpu_ms_since(before));
+        }
+        build_ms.sort_by(f64::total_cmp);
         let mut cpu = Vec::new();
         let (closest_hit, s) = Timing::measure(
             args.warmup,
@@ -186,12 +188,13 @@ fn measure<R: Real>(
         )?;
         summary = s;
         let shade = if args.shade {
-            Some(shade_row(args, scene, threads)?)
+            Some(shade_row(args, scene, threads, median_cpu(&build_cpu))?)
         } else {
             None
         };
         rows.push(ThreadRow {
             threads,
+            bvh_build_ms: median(&build_ms),
             mrays_per_s: rays.len() as f64 / closest_hit.median_ms / 1e3,
             cpu_ms: median_cpu(&cpu[args.warmup..]),
             closest_hit,
@@ -211,8 +214,9 @@ fn measure<R: Real>(
         "hits": summary.hits,
         "mean_hit_t": summary.t_sum / summary.hits.max(1) as f64,
         "bvh_nodes": bvh.node_count(),
-        "bvh_build_ms": median(&build_ms),
-        "bvh_build_ns_per_triangle": median(&build_ms) * 1e6 / triangles.max(1) as f64,
+        "bvh_build_ms": rows[0].bvh_build_ms,
+        "bvh_build_ns_per_triangle": rows[0].bvh_build_ms * 1e6 / triangles.max(1) as f64,
+        "bvh_build_threads": rows[0].threads,
         "bvh_bytes_per_triangle": bvh.memory_bytes() as f64 / triangles.max(1) as f64,
         "rows": rows,
     });
@@ -222,20 +226,24 @@ fn measure<R: Real>(
     }
     println!(
         "{name}: {triangles} triangles, {}x{} primary rays, {} hit (mean t {:.4}); BVH {} nodes, \
-         build {:.1} ms ({:.0} ns/triangle, 1 thread), {:.1} bytes/triangle",
+         {:.1} bytes/triangle",
         scene.film.width,
         scene.film.height,
         summary.hits,
         report["mean_hit_t"].as_f64().unwrap_or(0.0),
         bvh.node_count(),
-        median(&build_ms),
-        report["bvh_build_ns_per_triangle"].as_f64().unwrap_or(0.0),
         report["bvh_bytes_per_triangle"].as_f64().unwrap_or(0.0),
     );
     for r in &rows {
         print!(
-            "  threads {}: closest hit {:.2} Mrays/s (median {:.1} ms of {})",
-            r.threads, r.mrays_per_s, r.closest_hit.median_ms, args.repeat
+            "  threads {}: BVH build {:.1} ms ({:.0} ns/triangle); closest hit {:.2} Mrays/s \
+             (median {:.1} ms of {})",
+            r.threads,
+            r.bvh_build_ms,
+            r.bvh_build_ms * 1e6 / triangles.max(1) as f64,
+            r.mrays_per_s,
+            r.closest_hit.median_ms,
+            args.repeat
         );
         if let Some(s) = &r.shade {
             print!(
@@ -248,8 +256,15 @@ fn measure<R: Real>(
     Ok(ExitCode::SUCCESS)
 }
 
-/// The whole render at one sample per pixel, timed by the renderer's own trace phase.
-fn shade_row(args: &TraceArgs, scene: &Scene, threads: usize) -> anyhow::Result<ShadeRow> {
+/// The whole render at one sample per pixel, timed by the renderer's own trace phase. The
+/// render builds its BVH on its worker threads, so `build_cpu_ms` (a build's CPU time on this
+/// many threads) is taken off each render's CPU time to leave the trace phase's.
+fn shade_row(
+    args: &TraceArgs,
+    scene: &Scene,
+    threads: usize,
+    build_cpu_ms: Option<f64>,
+) -> anyhow::Result<ShadeRow> {
     let direct;
     let scene = if args.direct_only {
         direct = Scene {
@@ -273,7 +288,7 @@ fn shade_row(args: &TraceArgs, scene: &Scene, threads: usize) -> anyhow::Result<
         let r = render(scene, &opts)?;
         if run >= args.warmup {
             samples_ms.push(r.timings.trace.as_secs_f64() * 1e3);
-            cpu.push(cpu_ms_since(before));
+            cpu.push(cpu_ms_since(before).zip(build_cpu_ms).map(|(c, b)| c - b));
         }
         rays = r.counts.total();
     }
@@ -295,8 +310,7 @@ fn shade_row(args: &TraceArgs, scene: &Scene, threads: usize) -> anyhow::Result<
 }
 
 /// CPU seconds the worker threads have used, user and system: the process's (every thread,
-/// exited ones too) less the calling thread's, which builds the BVH and then only waits for the
-/// pool. From Linux's `/proc` in its fixed 100 Hz ticks; `None` where there is no such file.
+/// exited ones too) less the calling thread's, which only waits for the pool. From Linux's `/proc` in its fixed 100 Hz ticks; `None` where there is no such file.
 fn process_cpu_s() -> Option<f64> {
     Some(cpu_s("/proc/self/stat")? - cpu_s("/proc/thread-self/stat")?)
 }

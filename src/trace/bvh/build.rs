@@ -1,6 +1,19 @@
 //! The binary tree the wide BVH is collapsed from: binned surface-area heuristic over the
 //! primitives' centroids, nodes appended depth-first (a node's first child follows it), the
-//! primitives reordered in place into leaf order.
+//! primitives' references reordered in place into leaf order.
+//!
+//! Parallel on the current rayon pool, with the serial build's tree bit for bit: a subtree of
+//! [`PARALLEL_SUBTREE`] or more references builds its two children on `rayon::join` (the second
+//! into a vector of its own, appended after the first with its child offsets shifted), and a
+//! node of [`PARALLEL_BINNING`] or more bins its references in parallel chunks. The chunks'
+//! boxes and counts are merged by min, max and sums, which do not depend on the order, so every
+//! split is the one a single thread finds.
+//!
+//! Why references: the build reads and swaps its records once per level, and a primitive is ~90
+//! bytes (a triangle with its vertex normals), its reference 40 (f32). The primitives are put in
+//! leaf order once, at the end.
+
+use rayon::prelude::*;
 
 use super::Primitive;
 use crate::trace::geom::bounds::Bounds;
@@ -16,6 +29,12 @@ const MAX_SAH_DEPTH: usize = 32;
 pub(super) const MAX_DEPTH: usize = 2 * MAX_SAH_DEPTH;
 /// Cost of a wide node's box tests relative to one packed leaf test, in the SAH.
 const TRAVERSAL_COST: f64 = 0.5;
+/// Subtrees at least this large build their two children in parallel: below it a subtree takes
+/// well under a millisecond, and a task's overhead would show.
+const PARALLEL_SUBTREE: usize = 4096;
+/// Nodes at least this large bin in parallel chunks of this size: the top levels, which
+/// otherwise leave the other threads idle while one sweeps all the references.
+const PARALLEL_BINNING: usize = 1 << 16;
 
 /// The SAH's intersection cost of `n` primitives: leaves test [`MAX_LEAF`] triangles in one go,
 /// so the cost counts packs, not primitives, and a leaf fills its lanes instead of splitting
@@ -35,84 +54,137 @@ pub(super) struct Node<R: Real> {
     pub count: u16,
 }
 
-/// A primitive with its box and centroid, while building.
-pub(super) struct BuildItem<R: Real> {
+/// A primitive's box and centroid, and its index among the primitives, while building.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct BuildRef<R: Real> {
     bounds: Bounds<R>,
     centroid: R::V,
-    /// The primitive.
-    pub prim: Primitive<R>,
+    /// The primitive's index in the list the build was given.
+    pub index: u32,
 }
 
-impl<R: Real> BuildItem<R> {
-    /// The item of one primitive, its box and centroid computed once.
-    pub(super) fn new(prim: Primitive<R>) -> BuildItem<R> {
-        let bounds = prim.bounds();
-        BuildItem {
-            bounds,
-            centroid: bounds.centroid(),
-            prim,
-        }
+impl<R: Real> BuildRef<R> {
+    /// The references of `prims`, in their order, each box and centroid computed once.
+    pub(super) fn of(prims: &[Primitive<R>]) -> Vec<BuildRef<R>> {
+        prims
+            .par_iter()
+            .enumerate()
+            .map(|(index, prim)| {
+                let bounds = prim.bounds();
+                BuildRef {
+                    bounds,
+                    centroid: bounds.centroid(),
+                    index: index as u32,
+                }
+            })
+            .collect()
     }
 }
 
-/// Build the subtree over `items`, which sit at `base` in the whole primitive array and are
+/// Every reference of `refs` added with `add` to `empty()`: serially, or, when there are
+/// [`PARALLEL_BINNING`] or more, in parallel chunks whose results `merge` combines. The callers
+/// merge boxes by min and max and counts by sums, so the result is the same either way. (The
+/// accumulator is updated in place: passed by value, the bins' 512 bytes were copied for every
+/// reference.)
+fn gather<R: Real, G: Send>(
+    refs: &[BuildRef<R>],
+    empty: impl Fn() -> G + Sync,
+    add: impl Fn(&mut G, &BuildRef<R>) + Sync,
+    merge: impl Fn(&mut G, G) + Sync,
+) -> G {
+    let chunk = |refs: &[BuildRef<R>]| {
+        let mut acc = empty();
+        for r in refs {
+            add(&mut acc, r);
+        }
+        acc
+    };
+    if refs.len() < PARALLEL_BINNING {
+        return chunk(refs);
+    }
+    refs.par_chunks(PARALLEL_BINNING)
+        .map(chunk)
+        .reduce(&empty, |mut a, b| {
+            merge(&mut a, b);
+            a
+        })
+}
+
+/// Build the subtree over `refs`, which sit at `base` in the whole reference array and are
 /// reordered in place into leaf order, appending its nodes depth-first (its root first).
 pub(super) fn build_node<R: Real>(
-    items: &mut [BuildItem<R>],
+    refs: &mut [BuildRef<R>],
     base: usize,
     depth: usize,
     nodes: &mut Vec<Node<R>>,
 ) {
-    let bounds = items.iter().fold(Bounds::EMPTY, |b, i| b.union(i.bounds));
+    // The node's box and the box of its references' centroids.
+    let (bounds, centroids) = gather(
+        refs,
+        || (Bounds::EMPTY, Bounds::EMPTY),
+        |(b, c), r| {
+            *b = b.union(r.bounds);
+            *c = c.with_point(r.centroid);
+        },
+        |(b, c), (b2, c2)| {
+            *b = b.union(b2);
+            *c = c.union(c2);
+        },
+    );
     let index = nodes.len();
     nodes.push(Node {
         bounds,
         offset: base as u32,
-        count: items.len() as u16,
+        count: refs.len() as u16,
     });
-    if items.len() <= 1 {
+    if refs.len() <= 1 {
         return;
     }
     // Past MAX_SAH_DEPTH, halve by order: the depth stays below the traversal stack's size.
     let split = if depth < MAX_SAH_DEPTH {
-        sah_split(items, &bounds)
+        sah_split(refs, &bounds, &centroids)
     } else {
         None
     };
-    let Some(mid) = split else {
-        if items.len() <= MAX_LEAF {
-            return;
-        }
+    let mid = match split {
+        Some(mid) => mid,
+        None if refs.len() <= MAX_LEAF => return,
         // No useful split (coincident centroids): halve by order to keep leaves small.
-        let mid = items.len() / 2;
-        finish_interior(items, base, depth, nodes, index, mid);
-        return;
+        None => refs.len() / 2,
     };
-    finish_interior(items, base, depth, nodes, index, mid);
-}
-
-/// Turn node `index` into an interior node split at `mid` and build both children.
-fn finish_interior<R: Real>(
-    items: &mut [BuildItem<R>],
-    base: usize,
-    depth: usize,
-    nodes: &mut Vec<Node<R>>,
-    index: usize,
-    mid: usize,
-) {
+    // Node `index` becomes an interior node split at `mid`.
     nodes[index].count = 0;
-    let (left, right) = items.split_at_mut(mid);
-    build_node(left, base, depth + 1, nodes);
-    nodes[index].offset = nodes.len() as u32;
-    build_node(right, base + mid, depth + 1, nodes);
+    let large = refs.len() >= PARALLEL_SUBTREE;
+    let (left, right) = refs.split_at_mut(mid);
+    if large {
+        let mut right_nodes = Vec::with_capacity(2 * right.len());
+        rayon::join(
+            || build_node(left, base, depth + 1, nodes),
+            || build_node(right, base + mid, depth + 1, &mut right_nodes),
+        );
+        // The right subtree's interior offsets count from its own first node.
+        let shift = nodes.len() as u32;
+        nodes[index].offset = shift;
+        nodes.extend(right_nodes.into_iter().map(|mut n| {
+            if n.count == 0 {
+                n.offset += shift;
+            }
+            n
+        }));
+    } else {
+        build_node(left, base, depth + 1, nodes);
+        nodes[index].offset = nodes.len() as u32;
+        build_node(right, base + mid, depth + 1, nodes);
+    }
 }
 
-/// Choose the split index by the binned SAH, partitioning `items` in place; `None` when a leaf
-/// is cheaper or the centroids do not spread.
-fn sah_split<R: Real>(items: &mut [BuildItem<R>], bounds: &Bounds<R>) -> Option<usize> {
-    let cb = items
-        .iter()
-        .fold(Bounds::<R>::EMPTY, |b, i| b.with_point(i.centroid));
+/// Choose the split index by the binned SAH over the centroids' box `cb`, partitioning `refs`
+/// in place; `None` when a leaf is cheaper or the centroids do not spread.
+fn sah_split<R: Real>(
+    refs: &mut [BuildRef<R>],
+    bounds: &Bounds<R>,
+    cb: &Bounds<R>,
+) -> Option<usize> {
     let extent = (cb.max - cb.min).to_dvec3();
     let cb_min = cb.min.to_dvec3();
     let axis = if extent.x >= extent.y && extent.x >= extent.z {
@@ -129,13 +201,21 @@ fn sah_split<R: Real>(items: &mut [BuildItem<R>], bounds: &Bounds<R>) -> Option<
         let f = (c.to_array()[axis].to_f64() - cb_min[axis]) / extent[axis];
         ((f * BINS as f64) as usize).min(BINS - 1)
     };
-    let mut bin_bounds = [Bounds::EMPTY; BINS];
-    let mut bin_counts = [0usize; BINS];
-    for it in items.iter() {
-        let b = bin_of(it.centroid);
-        bin_bounds[b] = bin_bounds[b].union(it.bounds);
-        bin_counts[b] += 1;
-    }
+    let (bin_bounds, bin_counts) = gather(
+        refs,
+        || ([Bounds::EMPTY; BINS], [0usize; BINS]),
+        |(bounds, counts), r| {
+            let b = bin_of(r.centroid);
+            bounds[b] = bounds[b].union(r.bounds);
+            counts[b] += 1;
+        },
+        |(bounds, counts), (b2, c2)| {
+            for b in 0..BINS {
+                bounds[b] = bounds[b].union(b2[b]);
+                counts[b] += c2[b];
+            }
+        },
+    );
     // Sweep: cost of splitting after bin k.
     let mut right_area = [0.0; BINS];
     let mut right_count = [0usize; BINS];
@@ -161,20 +241,20 @@ fn sah_split<R: Real>(items: &mut [BuildItem<R>], bounds: &Bounds<R>) -> Option<
         }
     }
     let area = bounds.area();
-    let leaf_cost = packs(items.len());
+    let leaf_cost = packs(refs.len());
     let split_cost = if area > 0.0 {
         TRAVERSAL_COST + best_cost / area
     } else {
         f64::INFINITY
     };
-    if best_k == 0 || (items.len() <= MAX_LEAF && split_cost >= leaf_cost) {
+    if best_k == 0 || (refs.len() <= MAX_LEAF && split_cost >= leaf_cost) {
         return None;
     }
     // Partition: bins below best_k first.
     let mut mid = 0;
-    for i in 0..items.len() {
-        if bin_of(items[i].centroid) < best_k {
-            items.swap(i, mid);
+    for i in 0..refs.len() {
+        if bin_of(refs[i].centroid) < best_k {
+            refs.swap(i, mid);
             mid += 1;
         }
     }

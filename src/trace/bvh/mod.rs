@@ -28,7 +28,7 @@ use super::geom::sphere::SphereGeom;
 use super::geom::triangle::{LaneHits, TriangleGeom, TriangleHit, TriangleLanes, intersect_lanes};
 use super::real::{self, Real, Vector};
 use super::scene::Scene;
-use build::{BuildItem, MAX_DEPTH, MAX_LEAF, Node};
+use build::{BuildRef, MAX_DEPTH, MAX_LEAF, Node};
 use wide::{LEAF, SlabRay, W, WideNode};
 
 /// A primitive, stored in BVH leaf order.
@@ -84,7 +84,7 @@ impl std::ops::AddAssign for TraversalCounts {
 
 /// A leaf: its primitives are `first..first + triangles + spheres` in leaf order, triangles
 /// first; the triangles are also the first lanes of the leaf's pack.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 struct Leaf {
     first: u32,
     triangles: u8,
@@ -153,7 +153,7 @@ impl<R: Real> Best<R> {
 }
 
 /// The hierarchy and the primitives in leaf order.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Bvh<R: Real> {
     nodes: Vec<WideNode<R>>,
     leaves: Vec<Leaf>,
@@ -172,10 +172,10 @@ impl<R: Real> Bvh<R> {
     /// [`Scene::validate`]), rounded to `R`. Triangles of zero area in `R` (degenerate ones,
     /// and ones whose vertices round together) are left out: no ray can hit them.
     pub fn build(scene: &Scene) -> Bvh<R> {
-        let mut items: Vec<BuildItem<R>> = Vec::new();
+        let mut prims: Vec<Primitive<R>> = Vec::new();
         let mut skipped_degenerate = 0;
         for s in &scene.spheres {
-            items.push(BuildItem::new(Primitive::Sphere(SphereGeom::new(s))));
+            prims.push(Primitive::Sphere(SphereGeom::new(s)));
         }
         for t in &scene.triangles {
             let geom = TriangleGeom {
@@ -189,22 +189,25 @@ impl<R: Real> Bvh<R> {
                 skipped_degenerate += 1;
                 continue;
             }
-            items.push(BuildItem::new(Primitive::Triangle(geom)));
+            prims.push(Primitive::Triangle(geom));
         }
-        Bvh::from_items(items, skipped_degenerate)
+        Bvh::from_items(prims, skipped_degenerate)
     }
 
     /// Build over an explicit primitive list (tests, benchmarks).
     pub fn from_primitives(prims: Vec<Primitive<R>>) -> Bvh<R> {
-        Bvh::from_items(prims.into_iter().map(BuildItem::new).collect(), 0)
+        Bvh::from_items(prims, 0)
     }
 
-    fn from_items(mut items: Vec<BuildItem<R>>, skipped_degenerate: usize) -> Bvh<R> {
-        let mut bin: Vec<Node<R>> = Vec::with_capacity(2 * items.len().max(1));
-        if !items.is_empty() {
-            build::build_node(&mut items, 0, 0, &mut bin);
+    /// The hierarchy over `prims`, built on the current rayon pool (the same tree on any).
+    fn from_items(prims: Vec<Primitive<R>>, skipped_degenerate: usize) -> Bvh<R> {
+        let mut refs = BuildRef::of(&prims);
+        let mut bin: Vec<Node<R>> = Vec::with_capacity(2 * refs.len().max(1));
+        if !refs.is_empty() {
+            build::build_node(&mut refs, 0, 0, &mut bin);
         }
-        let mut primitives: Vec<Primitive<R>> = items.into_iter().map(|i| i.prim).collect();
+        let mut primitives: Vec<Primitive<R>> =
+            refs.iter().map(|r| prims[r.index as usize]).collect();
         let mut leaves = Vec::new();
         let mut packs = Vec::new();
         let nodes = wide::collapse(&bin, |k| {
@@ -538,6 +541,57 @@ mod tests {
             }
         }
         v
+    }
+
+    /// The build on many threads gives the one-thread build's hierarchy, node for node: a
+    /// mixed random scene and a 327 680-triangle icosphere, large enough that the top levels
+    /// bin in parallel chunks and every subtree of 4096 or more references splits on
+    /// `rayon::join`.
+    #[test]
+    fn parallel_build_is_the_serial_build() {
+        let on = |threads: usize, prims: &[Primitive<f32>]| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .expect("pool")
+                .install(|| Bvh::from_primitives(prims.to_vec()))
+        };
+        let mut seed = 0x5eed_b17d_u64;
+        let mixed: Vec<Primitive<f32>> = random_scene(&mut seed, 100_000)
+            .into_iter()
+            .map(|p| match p {
+                Primitive::Sphere(s) => Primitive::Sphere(SphereGeom {
+                    center: s.center.as_vec3(),
+                    radius: s.radius as f32,
+                    material: s.material,
+                }),
+                Primitive::Triangle(t) => Primitive::Triangle(TriangleGeom {
+                    p: t.p.map(|v| v.as_vec3()),
+                    n: None,
+                    material: t.material,
+                }),
+            })
+            .collect();
+        let sphere = crate::trace::generate::Mesh::icosphere(7);
+        let mesh: Vec<Primitive<f32>> = sphere
+            .faces
+            .iter()
+            .map(|f| {
+                Primitive::Triangle(TriangleGeom {
+                    p: f.map(|i| sphere.vertices[i as usize].as_vec3()),
+                    n: None,
+                    material: 0,
+                })
+            })
+            .collect();
+        for prims in [&mixed, &mesh] {
+            let serial = on(1, prims);
+            assert_eq!(serial.primitive_count(), prims.len());
+            assert!(serial.node_count() > prims.len() / 16);
+            for threads in [2, 3] {
+                assert!(on(threads, prims) == serial, "{threads} threads");
+            }
+        }
     }
 
     fn brute_force(prims: &[Primitive<f64>], ray: &TraceRay<f64>) -> Option<(f64, u32)> {

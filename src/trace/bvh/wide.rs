@@ -18,7 +18,7 @@ pub(super) const EMPTY: u32 = u32::MAX;
 pub(super) const LEAF: u32 = 1 << 31;
 
 /// A node of the wide BVH: up to four children, interior nodes or leaves.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct WideNode<R: Real> {
     /// `bounds[0]` the children's minimum corners, `bounds[1]` their maximum, per axis and child.
     pub bounds: [[[R; W]; 3]; 2],
