@@ -2,12 +2,13 @@
 //! primitives' centroids, nodes appended depth-first (a node's first child follows it), the
 //! primitives' references reordered in place into leaf order.
 //!
-//! Parallel on the current rayon pool, with the serial build's tree bit for bit: a subtree of
+//! Parallel on the current rayon pool, with the serial build's tree (the same splits, order and
+//! box values; a zero's sign in a box may differ, which no test of a ray sees): a subtree of
 //! [`PARALLEL_SUBTREE`] or more references builds its two children on `rayon::join` (the second
 //! into a vector of its own, appended after the first with its child offsets shifted), and a
 //! node of [`PARALLEL_BINNING`] or more bins its references in parallel chunks. The chunks'
-//! boxes and counts are merged by min, max and sums, which do not depend on the order, so every
-//! split is the one a single thread finds.
+//! boxes and counts are merged by min, max and sums, whose values do not depend on the order, so
+//! every split is the one a single thread finds.
 //!
 //! Why references: the build reads and swaps its records once per level, and a primitive is ~90
 //! bytes (a triangle with its vertex normals), its reference 40 (f32). The primitives are put in
