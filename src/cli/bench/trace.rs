@@ -152,8 +152,7 @@ fn measure<R: Real>(
     scene: &Scene,
     rays: &[RayF32],
 ) -> anyhow::Result<ExitCode> {
-    let bvh = Bvh::<R>::build(scene);
-    let triangles = bvh.primitive_count();
+    let mut last_bvh = None;
     let mut summary = CastSummary::default();
     let mut rows = Vec::new();
     let width = scene.film.width as usize;
@@ -164,15 +163,17 @@ fn measure<R: Real>(
     };
     for &threads in &args.threads {
         let pool = pool(Some(threads))?;
-        // Build time on this pool: the median of three builds, and their CPU time.
-        let (mut build_ms, mut build_cpu) = (Vec::new(), Vec::new());
+        // Build time on this pool: the median of three builds, and their CPU time. The last
+        // build is the one cast against (the tree is the same on any pool).
+        let (mut build_ms, mut build_cpu, mut built) = (Vec::new(), Vec::new(), None);
         for _ in 0..3 {
             let (start, before) = (Instant::now(), process_cpu_s());
-            pool.install(|| Bvh::<R>::build(scene));
+            built = Some(pool.install(|| Bvh::<R>::build(scene)));
             build_ms.push(start.elapsed().as_secs_f64() * 1e3);
             build_cpu.push(cpu_ms_since(before));
         }
         build_ms.sort_by(f64::total_cmp);
+        let bvh = built.expect("three builds");
         let mut cpu = Vec::new();
         let (closest_hit, s) = Timing::measure(
             args.warmup,
@@ -200,7 +201,10 @@ fn measure<R: Real>(
             closest_hit,
             shade,
         });
+        last_bvh = Some(bvh);
     }
+    let bvh = last_bvh.context("--threads: expected at least one thread count")?;
+    let triangles = bvh.primitive_count();
     let report = serde_json::json!({
         "job": "trace",
         "input": name,
@@ -310,7 +314,8 @@ fn shade_row(
 }
 
 /// CPU seconds the worker threads have used, user and system: the process's (every thread,
-/// exited ones too) less the calling thread's, which only waits for the pool. From Linux's `/proc` in its fixed 100 Hz ticks; `None` where there is no such file.
+/// exited ones too) less the calling thread's, which only waits for the pool. From Linux's
+/// `/proc` in its fixed 100 Hz ticks; `None` where there is no such file.
 fn process_cpu_s() -> Option<f64> {
     Some(cpu_s("/proc/self/stat")? - cpu_s("/proc/thread-self/stat")?)
 }
