@@ -2,13 +2,12 @@
 //! primitives' centroids, nodes appended depth-first (a node's first child follows it), the
 //! primitives' references reordered in place into leaf order.
 //!
-//! Parallel on the current rayon pool, with the serial build's tree (the same splits, order and
-//! box values; a zero's sign in a box may differ, which no test of a ray sees): a subtree of
-//! [`PARALLEL_SUBTREE`] or more references builds its two children on `rayon::join` (the second
-//! into a vector of its own, appended after the first with its child offsets shifted), and a
-//! node of [`PARALLEL_BINNING`] or more bins its references in parallel chunks. The chunks'
-//! boxes and counts are merged by min, max and sums, whose values do not depend on the order, so
-//! every split is the one a single thread finds.
+//! Parallel on the current rayon pool ([`PARALLEL`]), with the serial build's tree (the same
+//! splits, order and box values; a zero's sign in a box may differ, which no test of a ray
+//! sees): a large subtree builds its two children on `rayon::join` (the second into a vector of
+//! its own, appended after the first with its child offsets shifted), and a large node bins its
+//! references in parallel chunks. The chunks' boxes and counts are merged by min, max and sums,
+//! whose values do not depend on the order, so every split is the one a single thread finds.
 //!
 //! Why references: the build reads and swaps its records once per level, and a primitive is ~90
 //! bytes (a triangle with its vertex normals), its reference 40 (f32). The primitives are put in
@@ -30,12 +29,29 @@ const MAX_SAH_DEPTH: usize = 32;
 pub(super) const MAX_DEPTH: usize = 2 * MAX_SAH_DEPTH;
 /// Cost of a wide node's box tests relative to one packed leaf test, in the SAH.
 const TRAVERSAL_COST: f64 = 0.5;
-/// Subtrees at least this large build their two children in parallel: below it a subtree takes
-/// well under a millisecond, and a task's overhead would show.
-const PARALLEL_SUBTREE: usize = 4096;
-/// Nodes at least this large bin in parallel chunks of this size: the top levels, which
-/// otherwise leave the other threads idle while one sweeps all the references.
-const PARALLEL_BINNING: usize = 1 << 16;
+/// Where the build splits its work into parallel tasks.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Parallel {
+    /// Subtrees of at least this many references build their two children on `rayon::join`.
+    subtree: usize,
+    /// Nodes of at least this many references bin in parallel chunks of this size.
+    binning: usize,
+}
+
+/// The build's split: below 4096 references a subtree takes well under a millisecond and a
+/// task's overhead would show; nodes of 65536 or more (the top levels, which would otherwise
+/// leave the other threads idle while one sweeps all the references) bin in parallel.
+pub(super) const PARALLEL: Parallel = Parallel {
+    subtree: 4096,
+    binning: 1 << 16,
+};
+
+/// No task and no chunk: the plain serial algorithm, which the parallel build is tested against.
+#[cfg(test)]
+pub(super) const SERIAL: Parallel = Parallel {
+    subtree: usize::MAX,
+    binning: usize::MAX,
+};
 
 /// The SAH's intersection cost of `n` primitives: leaves test [`MAX_LEAF`] triangles in one go,
 /// so the cost counts packs, not primitives, and a leaf fills its lanes instead of splitting
@@ -83,12 +99,13 @@ impl<R: Real> BuildRef<R> {
 }
 
 /// Every reference of `refs` added with `add` to `empty()`: serially, or, when there are
-/// [`PARALLEL_BINNING`] or more, in parallel chunks whose results `merge` combines. The callers
+/// `chunk_len` or more, in parallel chunks of that size whose results `merge` combines. The callers
 /// merge boxes by min and max and counts by sums, so the result is the same either way. (The
 /// accumulator is updated in place: passed by value, the bins' 512 bytes were copied for every
 /// reference.)
 fn gather<R: Real, G: Send>(
     refs: &[BuildRef<R>],
+    chunk_len: usize,
     empty: impl Fn() -> G + Sync,
     add: impl Fn(&mut G, &BuildRef<R>) + Sync,
     merge: impl Fn(&mut G, G) + Sync,
@@ -100,10 +117,10 @@ fn gather<R: Real, G: Send>(
         }
         acc
     };
-    if refs.len() < PARALLEL_BINNING {
+    if refs.len() < chunk_len {
         return chunk(refs);
     }
-    refs.par_chunks(PARALLEL_BINNING)
+    refs.par_chunks(chunk_len)
         .map(chunk)
         .reduce(&empty, |mut a, b| {
             merge(&mut a, b);
@@ -112,16 +129,19 @@ fn gather<R: Real, G: Send>(
 }
 
 /// Build the subtree over `refs`, which sit at `base` in the whole reference array and are
-/// reordered in place into leaf order, appending its nodes depth-first (its root first).
+/// reordered in place into leaf order, appending its nodes depth-first (its root first), with
+/// its work split as `par` says.
 pub(super) fn build_node<R: Real>(
     refs: &mut [BuildRef<R>],
     base: usize,
     depth: usize,
+    par: Parallel,
     nodes: &mut Vec<Node<R>>,
 ) {
     // The node's box and the box of its references' centroids.
     let (bounds, centroids) = gather(
         refs,
+        par.binning,
         || (Bounds::EMPTY, Bounds::EMPTY),
         |(b, c), r| {
             *b = b.union(r.bounds);
@@ -143,7 +163,7 @@ pub(super) fn build_node<R: Real>(
     }
     // Past MAX_SAH_DEPTH, halve by order: the depth stays below the traversal stack's size.
     let split = if depth < MAX_SAH_DEPTH {
-        sah_split(refs, &bounds, &centroids)
+        sah_split(refs, &bounds, &centroids, par.binning)
     } else {
         None
     };
@@ -155,13 +175,13 @@ pub(super) fn build_node<R: Real>(
     };
     // Node `index` becomes an interior node split at `mid`.
     nodes[index].count = 0;
-    let large = refs.len() >= PARALLEL_SUBTREE;
+    let large = refs.len() >= par.subtree;
     let (left, right) = refs.split_at_mut(mid);
     if large {
         let mut right_nodes = Vec::with_capacity(2 * right.len());
         rayon::join(
-            || build_node(left, base, depth + 1, nodes),
-            || build_node(right, base + mid, depth + 1, &mut right_nodes),
+            || build_node(left, base, depth + 1, par, nodes),
+            || build_node(right, base + mid, depth + 1, par, &mut right_nodes),
         );
         // The right subtree's interior offsets count from its own first node.
         let shift = nodes.len() as u32;
@@ -173,18 +193,20 @@ pub(super) fn build_node<R: Real>(
             n
         }));
     } else {
-        build_node(left, base, depth + 1, nodes);
+        build_node(left, base, depth + 1, par, nodes);
         nodes[index].offset = nodes.len() as u32;
-        build_node(right, base + mid, depth + 1, nodes);
+        build_node(right, base + mid, depth + 1, par, nodes);
     }
 }
 
 /// Choose the split index by the binned SAH over the centroids' box `cb`, partitioning `refs`
-/// in place; `None` when a leaf is cheaper or the centroids do not spread.
+/// in place; `None` when a leaf is cheaper or the centroids do not spread. Nodes of `chunk_len`
+/// or more references bin in parallel chunks.
 fn sah_split<R: Real>(
     refs: &mut [BuildRef<R>],
     bounds: &Bounds<R>,
     cb: &Bounds<R>,
+    chunk_len: usize,
 ) -> Option<usize> {
     let extent = (cb.max - cb.min).to_dvec3();
     let cb_min = cb.min.to_dvec3();
@@ -204,6 +226,7 @@ fn sah_split<R: Real>(
     };
     let (bin_bounds, bin_counts) = gather(
         refs,
+        chunk_len,
         || ([Bounds::EMPTY; BINS], [0usize; BINS]),
         |(bounds, counts), r| {
             let b = bin_of(r.centroid);

@@ -28,7 +28,7 @@ use super::geom::sphere::SphereGeom;
 use super::geom::triangle::{LaneHits, TriangleGeom, TriangleHit, TriangleLanes, intersect_lanes};
 use super::real::{self, Real, Vector};
 use super::scene::Scene;
-use build::{BuildRef, MAX_DEPTH, MAX_LEAF, Node};
+use build::{BuildRef, MAX_DEPTH, MAX_LEAF, Node, PARALLEL, Parallel};
 use wide::{LEAF, SlabRay, W, WideNode};
 
 /// A primitive, stored in BVH leaf order.
@@ -191,20 +191,21 @@ impl<R: Real> Bvh<R> {
             }
             prims.push(Primitive::Triangle(geom));
         }
-        Bvh::from_items(prims, skipped_degenerate)
+        Bvh::build_over(prims, skipped_degenerate, PARALLEL)
     }
 
     /// Build over an explicit primitive list (tests, benchmarks).
     pub fn from_primitives(prims: Vec<Primitive<R>>) -> Bvh<R> {
-        Bvh::from_items(prims, 0)
+        Bvh::build_over(prims, 0, PARALLEL)
     }
 
-    /// The hierarchy over `prims`, built on the current rayon pool (the same tree on any).
-    fn from_items(prims: Vec<Primitive<R>>, skipped_degenerate: usize) -> Bvh<R> {
+    /// The hierarchy over `prims`, built on the current rayon pool with its work split as `par`
+    /// says (the same tree on any pool and any split).
+    fn build_over(prims: Vec<Primitive<R>>, skipped_degenerate: usize, par: Parallel) -> Bvh<R> {
         let mut refs = BuildRef::of(&prims);
         let mut bin: Vec<Node<R>> = Vec::with_capacity(2 * refs.len().max(1));
         if !refs.is_empty() {
-            build::build_node(&mut refs, 0, 0, &mut bin);
+            build::build_node(&mut refs, 0, 0, par, &mut bin);
         }
         let mut primitives: Vec<Primitive<R>> =
             refs.iter().map(|r| prims[r.index as usize]).collect();
@@ -543,18 +544,18 @@ mod tests {
         v
     }
 
-    /// The build on many threads gives the one-thread build's hierarchy, node for node: a
-    /// mixed random scene and a 327 680-triangle icosphere, large enough that the top levels
-    /// bin in parallel chunks and every subtree of 4096 or more references splits on
-    /// `rayon::join`.
+    /// The parallel build, on 1, 2 and 3 threads, gives the plain serial algorithm's hierarchy
+    /// (no task, no chunk), node for node: a mixed random scene and a 327 680-triangle
+    /// icosphere, large enough that the top levels bin in parallel chunks and every subtree of
+    /// 4096 or more references splits on `rayon::join`.
     #[test]
     fn parallel_build_is_the_serial_build() {
-        let on = |threads: usize, prims: &[Primitive<f32>]| {
+        let on = |threads: usize, par: Parallel, prims: &[Primitive<f32>]| {
             rayon::ThreadPoolBuilder::new()
                 .num_threads(threads)
                 .build()
                 .expect("pool")
-                .install(|| Bvh::from_primitives(prims.to_vec()))
+                .install(|| Bvh::build_over(prims.to_vec(), 0, par))
         };
         let mut seed = 0x5eed_b17d_u64;
         let mixed: Vec<Primitive<f32>> = random_scene(&mut seed, 100_000)
@@ -585,11 +586,11 @@ mod tests {
             })
             .collect();
         for prims in [&mixed, &mesh] {
-            let serial = on(1, prims);
+            let serial = on(1, build::SERIAL, prims);
             assert_eq!(serial.primitive_count(), prims.len());
             assert!(serial.node_count() > prims.len() / 16);
-            for threads in [2, 3] {
-                assert!(on(threads, prims) == serial, "{threads} threads");
+            for threads in [1, 2, 3] {
+                assert!(on(threads, PARALLEL, prims) == serial, "{threads} threads");
             }
         }
     }
