@@ -5,8 +5,8 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use toolkit::io::{self, Location};
-use toolkit::trace::merge::{self, Part};
-use toolkit::trace::part;
+use toolkit::trace::film::merge::{self, Part};
+use toolkit::trace::film::part;
 
 /// Arguments of `toolkit merge`.
 #[derive(Debug, clap::Args)]

@@ -8,14 +8,14 @@ use std::time::{Duration, Instant};
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
 use toolkit::io::{self, Location, OutputFormat};
+use toolkit::trace::camera::sampling::{MAX_SAMPLES, Sampling};
+use toolkit::trace::film::part::{self, Placement};
+use toolkit::trace::film::region::Region;
+use toolkit::trace::film::tiling::TileSpec;
 use toolkit::trace::parse::{self, Options};
-use toolkit::trace::part::{self, Placement};
-use toolkit::trace::real::Precision;
-use toolkit::trace::region::Region;
+use toolkit::trace::precision::Precision;
 use toolkit::trace::render::{self, RenderOptions, Rendered};
-use toolkit::trace::sampling::{MAX_SAMPLES, Sampling};
-use toolkit::trace::tiling::TileSpec;
-use toolkit::trace::{demo, plan::Plan, scene::Scene};
+use toolkit::trace::{plan::Plan, scene::Scene, scene::demo};
 
 /// Arguments of `toolkit trace`.
 #[derive(Debug, clap::Args)]

@@ -10,10 +10,11 @@ use clap::Subcommand;
 use image::DynamicImage;
 use toolkit::io::{self, Location};
 use toolkit::resample::{FilterStudy, filter_tradeoff};
-use toolkit::trace::accuracy::{SamplesStudy, samples_tradeoff};
-use toolkit::trace::demo;
+use toolkit::trace::measure::bvh::bvh_tradeoff;
+use toolkit::trace::measure::precision::{far_scene, precision_tradeoff};
+use toolkit::trace::measure::samples::{SamplesStudy, samples_tradeoff};
 use toolkit::trace::parse::{self, Options};
-use toolkit::trace::tradeoff::{bvh_tradeoff, far_scene, precision_tradeoff};
+use toolkit::trace::scene::demo;
 use toolkit::tradeoff::{Table, chart};
 
 use super::common::write_json;

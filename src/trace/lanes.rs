@@ -7,7 +7,7 @@
 //! and in glam's order (`dot` is `(x·x′ + y·y′) + z·z′`), written as loops over the lanes; Rust
 //! never fuses or reassociates floating point, so the lane results are the scalar ones.
 
-use super::real::{Real, Vector};
+use crate::trace::precision::{Real, Vector};
 
 /// `N` three-component vectors, per axis and then per lane.
 pub type Rows<R, const N: usize> = [[R; N]; 3];

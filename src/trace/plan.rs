@@ -13,9 +13,9 @@
 
 use std::fmt;
 
-use super::light::PreparedLight;
-use super::sampling::Sampling;
-use super::scene::{Light, Material, Rgb, Scene};
+use crate::trace::camera::sampling::Sampling;
+use crate::trace::scene::{Light, Material, Rgb, Scene};
+use crate::trace::shade::light::PreparedLight;
 
 /// What one material needs at a hit.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -4,7 +4,7 @@
 
 use std::ops::AddAssign;
 
-use super::bvh::TraversalCounts;
+use crate::trace::bvh::TraversalCounts;
 
 /// Rays cast by kind, and the BVH work.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]

@@ -1,7 +1,7 @@
 //! Packet tracing against one ray at a time on every official scene of both syntaxes: the
 //! same image, bit for bit, and the same rays of every kind, in both precisions.
 
-use toolkit::trace::real::Precision;
+use toolkit::trace::precision::Precision;
 use toolkit::trace::render::{RenderOptions, render};
 
 use crate::{official_scenes, shared_dir};

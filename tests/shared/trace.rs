@@ -5,7 +5,7 @@
 use std::path::Path;
 
 use toolkit::trace::parse::{self, Options};
-use toolkit::trace::real::Precision;
+use toolkit::trace::precision::Precision;
 use toolkit::trace::render::{RenderOptions, render};
 use toolkit::trace::scene::FilmSize;
 

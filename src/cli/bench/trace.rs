@@ -11,11 +11,11 @@ use std::time::Instant;
 use anyhow::Context;
 use toolkit::io::write_atomically;
 use toolkit::trace::bvh::Bvh;
+use toolkit::trace::measure::throughput::{self, CastSummary, Casting, RayF32};
 use toolkit::trace::parse::{self, Options};
-use toolkit::trace::real::{Precision, Real};
+use toolkit::trace::precision::{Precision, Real};
 use toolkit::trace::render::{RenderOptions, render};
 use toolkit::trace::scene::{FilmSize, Light, Scene};
-use toolkit::trace::throughput::{self, CastSummary, Casting, RayF32};
 
 use super::super::common::print_json;
 use super::super::trace::PrecisionArg;

@@ -17,7 +17,7 @@ use rayon::prelude::*;
 
 use super::Primitive;
 use crate::trace::geom::bounds::Bounds;
-use crate::trace::real::{Real, Vector};
+use crate::trace::precision::{Real, Vector};
 
 /// Bins per axis for the SAH sweep.
 const BINS: usize = 16;

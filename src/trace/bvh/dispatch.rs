@@ -15,7 +15,7 @@ use multiversion::multiversion;
 use super::packet::PacketBest;
 use super::{Bvh, PACKET, PrimitiveHit, RayPacket, TraversalCounts};
 use crate::trace::geom::ray::TraceRay;
-use crate::trace::real::Real;
+use crate::trace::precision::Real;
 
 /// [`Bvh::closest`] for the best target this CPU has.
 #[multiversion(targets("x86_64+avx2+bmi1+bmi2+lzcnt+popcnt"))]
@@ -74,7 +74,7 @@ mod tests {
     use crate::trace::bvh::Primitive;
     use crate::trace::geom::sphere::SphereGeom;
     use crate::trace::geom::triangle::TriangleGeom;
-    use crate::trace::real::Vector;
+    use crate::trace::precision::Vector;
     use glam::DVec3;
 
     fn rng(seed: &mut u64) -> f64 {

@@ -21,13 +21,15 @@ pub use packet_hits::PacketHits;
 
 use arrayvec::ArrayVec;
 
-use super::geom::SurfaceHit;
-use super::geom::bounds::Bounds;
-use super::geom::ray::TraceRay;
-use super::geom::sphere::SphereGeom;
-use super::geom::triangle::{LaneHits, TriangleGeom, TriangleHit, TriangleLanes, intersect_lanes};
-use super::real::{self, Real, Vector};
-use super::scene::Scene;
+use crate::trace::geom::SurfaceHit;
+use crate::trace::geom::bounds::Bounds;
+use crate::trace::geom::ray::TraceRay;
+use crate::trace::geom::sphere::SphereGeom;
+use crate::trace::geom::triangle::{
+    LaneHits, TriangleGeom, TriangleHit, TriangleLanes, intersect_lanes,
+};
+use crate::trace::precision::{self, Real, Vector};
+use crate::trace::scene::Scene;
 use build::{BuildRef, MAX_DEPTH, MAX_LEAF, Node, PARALLEL, Parallel};
 use wide::{LEAF, SlabRay, W, WideNode};
 
@@ -99,7 +101,7 @@ struct Leaf {
 /// the closest-hit rule would not decide the tie.
 #[inline(always)]
 fn cull_limit<R: Real>(t: R) -> R {
-    t * (R::ONE + R::from_f64(2.0) * real::gamma::<R>(3))
+    t * (R::ONE + R::from_f64(2.0) * precision::gamma::<R>(3))
 }
 
 /// The closest hit so far of one ray, and the rule every traversal (one ray or a packet) folds
@@ -573,7 +575,7 @@ mod tests {
                 }),
             })
             .collect();
-        let sphere = crate::trace::generate::Mesh::icosphere(7);
+        let sphere = crate::trace::scene::generate::Mesh::icosphere(7);
         let mesh: Vec<Primitive<f32>> = sphere
             .faces
             .iter()
@@ -645,7 +647,7 @@ mod tests {
         // Four child boxes (96 bytes) and four child codes; four triangles' vertices.
         assert_eq!(std::mem::size_of::<WideNode<f32>>(), 112);
         assert_eq!(std::mem::size_of::<TriangleLanes<f32, MAX_LEAF>>(), 144);
-        let mesh = crate::trace::generate::Mesh::icosphere(3);
+        let mesh = crate::trace::scene::generate::Mesh::icosphere(3);
         let tris = |f: &[u32; 3]| f.map(|i| mesh.vertices[i as usize]);
         let f32s: Vec<Primitive<f32>> = mesh
             .faces

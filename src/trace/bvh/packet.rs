@@ -34,7 +34,7 @@ use super::wide::{EMPTY, LEAF, W, WideNode};
 use super::{Best, Bvh, Primitive, PrimitiveHit, STACK, TraversalCounts, cull_limit};
 use crate::trace::geom::ray::TraceRay;
 use crate::trace::geom::triangle::{LaneHits, TriangleLanes, sheared_lanes};
-use crate::trace::real::{Real, Vector, gamma};
+use crate::trace::precision::{Real, Vector, gamma};
 
 /// Rays per packet: a 4×4 tile; 16 f32 lanes fill one AVX-512 register or two AVX2 ones.
 pub const PACKET: usize = 16;

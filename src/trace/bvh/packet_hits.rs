@@ -10,7 +10,7 @@ use super::{Bvh, PACKET, Primitive, RayPacket, TraversalCounts};
 use crate::trace::geom::triangle::complete_lanes;
 use crate::trace::geom::{SurfaceHit, SurfaceRows};
 use crate::trace::lanes::{self, Rows};
-use crate::trace::real::Real;
+use crate::trace::precision::Real;
 use crate::trace::scene::MaterialId;
 
 /// The closest hits of a packet's rays: lane `l` answers ray `l` with the bits of

@@ -4,9 +4,9 @@
 
 use super::*;
 use crate::trace::bvh::Primitive;
-use crate::trace::generate::Mesh;
 use crate::trace::geom::sphere::SphereGeom;
 use crate::trace::geom::triangle::TriangleGeom;
+use crate::trace::scene::generate::Mesh;
 use glam::DVec3;
 
 fn rng(seed: &mut u64) -> f64 {
@@ -42,7 +42,7 @@ fn soup<R: Real>(seed: &mut u64, n: usize) -> Vec<Primitive<R>> {
 /// The icosphere of `n` subdivisions, radius `r` at `c`, as triangles.
 fn sphere_mesh<R: Real>(n: u32, c: DVec3, r: f64) -> (Mesh, Vec<Primitive<R>>) {
     let mesh = Mesh::icosphere(n);
-    let prims = crate::trace::hard_cases::mesh_primitives(&mesh, c, r);
+    let prims = crate::trace::tests::hard_cases::mesh_primitives(&mesh, c, r);
     (mesh, prims)
 }
 

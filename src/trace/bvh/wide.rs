@@ -8,7 +8,7 @@
 use super::build::Node;
 use crate::trace::geom::bounds::Bounds;
 use crate::trace::geom::ray::TraceRay;
-use crate::trace::real::{Real, Vector, gamma};
+use crate::trace::precision::{Real, Vector, gamma};
 
 /// Children per node.
 pub(super) const W: usize = 4;

@@ -1,7 +1,7 @@
 //! Axis-aligned bounding boxes and the ray–slab test the BVH traverses with.
 
 use super::ray::TraceRay;
-use crate::trace::real::{Real, Vector, gamma};
+use crate::trace::precision::{Real, Vector, gamma};
 
 /// An axis-aligned box; [`Bounds::EMPTY`] contains nothing and is the identity of `union`.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -1,7 +1,7 @@
 //! A ray prepared for traversal: its reciprocal direction for the slab tests and the permutation
 //! and shear of the watertight triangle test, computed once per ray instead of once per test.
 
-use crate::trace::real::{Real, Vector};
+use crate::trace::precision::{Real, Vector};
 
 /// A ray with unit direction and its per-ray precomputation, in precision `R`.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -4,9 +4,9 @@
 //! c/q, so neither a small sphere far away nor a large sphere close by loses its digits.
 
 use super::SurfaceHit;
-use crate::trace::real::{Real, Vector, gamma};
+use crate::trace::geom::surface::SurfacePoint;
+use crate::trace::precision::{Real, Vector, gamma};
 use crate::trace::scene::{MaterialId, Sphere};
-use crate::trace::spawn::SurfacePoint;
 
 /// A sphere in the render's precision.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -8,10 +8,10 @@
 
 use super::ray::TraceRay;
 use super::{SurfaceHit, SurfaceRows};
+use crate::trace::geom::surface::SurfacePoint;
 use crate::trace::lanes::{self, Rows};
-use crate::trace::real::{Real, Vector, gamma};
+use crate::trace::precision::{Real, Vector, gamma};
 use crate::trace::scene::MaterialId;
-use crate::trace::spawn::SurfacePoint;
 
 /// A triangle ready to render: its vertices, optional per-vertex normals and material.
 #[derive(Debug, Clone, Copy, PartialEq)]

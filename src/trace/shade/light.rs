@@ -8,7 +8,7 @@
 
 use glam::DVec3;
 
-use super::scene::{Light, Rgb};
+use crate::trace::scene::{Light, Rgb};
 
 /// A light with its per-render constants.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -5,6 +5,11 @@
 //! 0.5 → 127; `../shared/docs/scene-format.md` §4). Float output (EXR, HDR) keeps the values
 //! unclamped.
 
+pub mod merge;
+pub mod part;
+pub mod region;
+pub mod tiling;
+
 use image::{DynamicImage, Rgb32FImage, RgbImage};
 
 /// Linear RGB pixels, row 0 at the top.

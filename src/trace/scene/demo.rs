@@ -7,7 +7,7 @@
 
 use glam::DVec3;
 
-use super::scene::{
+use crate::trace::scene::{
     CameraSpec, FilmSize, Light, Material, MaterialId, Rgb, Scene, Sphere, Triangle,
 };
 

@@ -1,4 +1,4 @@
-//! [`lit_term`](super::lit_term) for many lanes at once, for the packet path: the lit lanes' materials as rows
+//! [`lit_term`](crate::trace::shade::integrator::lit_term) for many lanes at once, for the packet path: the lit lanes' materials as rows
 //! ([`MaterialRows`]) and the Phong terms worked out a whole row at a time ([`lit_terms`]).
 //!
 //! Why: term by term and lane by lane, the packet path's lights cost about as much as its
@@ -93,7 +93,7 @@ pub(super) struct IncidentRows {
     pub n_dot_l: Row,
 }
 
-/// Per lane of `mask`, [`lit_term`](super::lit_term) for the material of `m`, unit normal `n`, unit direction
+/// Per lane of `mask`, [`lit_term`](crate::trace::shade::integrator::lit_term) for the material of `m`, unit normal `n`, unit direction
 /// toward the viewer `v` and the incidence `inc`, added to `sums` (the other lanes of `sums`
 /// keep their bits).
 #[inline(always)]
@@ -148,11 +148,11 @@ pub(super) fn add_lit_terms(
 
 #[cfg(test)]
 mod tests {
-    use super::super::lit_term;
     use super::*;
     use crate::trace::lanes::{lane, set_lane};
-    use crate::trace::light::Incidence;
     use crate::trace::scene::Rgb;
+    use crate::trace::shade::light::Incidence;
+    use crate::trace::shade::terms::lit_term;
 
     fn material(diffuse: Option<Rgb>, highlight: Option<(Rgb, f64)>) -> MaterialPlan {
         MaterialPlan {

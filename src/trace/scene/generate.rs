@@ -6,7 +6,7 @@ use std::collections::HashMap;
 
 use glam::DVec3;
 
-use super::scene::{MaterialId, Scene, Triangle};
+use crate::trace::scene::{MaterialId, Scene, Triangle};
 
 /// An indexed triangle mesh: every shared edge is the same two vertex indices in both faces.
 #[derive(Debug, Clone, PartialEq)]

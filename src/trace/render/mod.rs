@@ -13,16 +13,16 @@ use std::time::{Duration, Instant};
 use multiversion::multiversion;
 use rayon::prelude::*;
 
-use super::bvh::{Bvh, PACKET};
-use super::film::Film;
-use super::integrator::Integrator;
-use super::plan::Plan;
-use super::real::{Precision, Real};
-use super::region::Region;
-use super::sampling::{CENTRE, Sampling};
-use super::scene::{Rgb, Scene, SceneError};
-use super::stats::RayCounts;
 use crate::project::{Camera, CameraError};
+use crate::trace::bvh::{Bvh, PACKET};
+use crate::trace::camera::sampling::{CENTRE, Sampling};
+use crate::trace::film::Film;
+use crate::trace::film::region::Region;
+use crate::trace::plan::Plan;
+use crate::trace::precision::{Precision, Real};
+use crate::trace::scene::{Rgb, Scene, SceneError};
+use crate::trace::shade::integrator::Integrator;
+use crate::trace::stats::RayCounts;
 
 /// Edge of a square tile, in pixels.
 const TILE: u32 = 16;
@@ -439,5 +439,4 @@ fn pixel<R: Real>(
 }
 
 #[cfg(test)]
-#[path = "render_tests.rs"]
 mod tests;

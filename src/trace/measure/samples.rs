@@ -7,10 +7,10 @@
 //! compare` prints). Only edges and other sub-pixel detail change with the sample count (flat
 //! regions are exact at one sample), so the errors measure the aliasing left on them.
 
-use super::render::{RenderError, RenderOptions, render};
-use super::sampling::{SamplesError, Sampling};
-use super::scene::Scene;
 use crate::metrics::{self, CompareOptions, MetricsError};
+use crate::trace::camera::sampling::{SamplesError, Sampling};
+use crate::trace::render::{RenderError, RenderOptions, render};
+use crate::trace::scene::Scene;
 use crate::tradeoff::{Measure, Row, Table, median_seconds};
 use image::DynamicImage;
 
@@ -142,7 +142,7 @@ pub fn samples_tradeoff(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::trace::demo;
+    use crate::trace::scene::demo;
 
     #[test]
     fn more_samples_cost_time_and_approach_the_reference() {

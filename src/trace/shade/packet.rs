@@ -21,15 +21,16 @@
 
 use glam::DVec3;
 
-use super::lit::{IncidentRows, MaterialRows, add_lit_terms};
-use super::{Integrator, facing_light, shadow_segment};
 use crate::project::RayRows;
 use crate::trace::bvh::{PACKET, PacketHits, RayPacket};
+use crate::trace::geom::offset::offset_origins;
 use crate::trace::lanes::{self, Rows, lanes_of};
-use crate::trace::light::PreparedLight;
-use crate::trace::real::{Real, Vector};
+use crate::trace::precision::{Real, Vector};
 use crate::trace::scene::Rgb;
-use crate::trace::spawn::offset_origins;
+use crate::trace::shade::integrator::Integrator;
+use crate::trace::shade::light::PreparedLight;
+use crate::trace::shade::lit_lanes::{IncidentRows, MaterialRows, add_lit_terms};
+use crate::trace::shade::terms::{facing_light, shadow_segment};
 use crate::trace::stats::RayCounts;
 
 impl<R: Real> Integrator<'_, R> {

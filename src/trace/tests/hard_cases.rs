@@ -9,14 +9,14 @@ use glam::DVec3;
 use proptest::prelude::*;
 use rand::{Rng, SeedableRng, rngs::StdRng};
 
-use super::bvh::{Bvh, Primitive, TraversalCounts};
-use super::generate::Mesh;
-use super::geom::ray::TraceRay;
-use super::geom::sphere::SphereGeom;
-use super::geom::triangle::TriangleGeom;
-use super::real::{Precision, Real, Vector};
-use super::render::{RenderOptions, Rendered, render};
-use super::scene::{CameraSpec, FilmSize, Light, Material, Rgb, Scene, Sphere, Triangle};
+use crate::trace::bvh::{Bvh, Primitive, TraversalCounts};
+use crate::trace::geom::ray::TraceRay;
+use crate::trace::geom::sphere::SphereGeom;
+use crate::trace::geom::triangle::TriangleGeom;
+use crate::trace::precision::{Precision, Real, Vector};
+use crate::trace::render::{RenderOptions, Rendered, render};
+use crate::trace::scene::generate::Mesh;
+use crate::trace::scene::{CameraSpec, FilmSize, Light, Material, Rgb, Scene, Sphere, Triangle};
 
 fn options(precision: Precision) -> RenderOptions<'static> {
     RenderOptions {
@@ -53,7 +53,7 @@ fn mesh_bvh<R: Real>(mesh: &Mesh, center: DVec3, radius: f64) -> Bvh<R> {
 }
 
 /// The triangles of `mesh` scaled by `radius` about `center`.
-pub(super) fn mesh_primitives<R: Real>(
+pub(crate) fn mesh_primitives<R: Real>(
     mesh: &Mesh,
     center: DVec3,
     radius: f64,

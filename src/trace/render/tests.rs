@@ -3,8 +3,8 @@
 use glam::DVec3;
 
 use super::*;
-use crate::trace::region::Region;
-use crate::trace::sampling::Sampling;
+use crate::trace::camera::sampling::Sampling;
+use crate::trace::film::region::Region;
 use crate::trace::scene::{CameraSpec, FilmSize, Light, Material, Rgb, Sphere};
 
 const W: u32 = 40;

@@ -8,12 +8,12 @@
 use glam::DVec3;
 use rayon::prelude::*;
 
-use super::bvh::{Bvh, PACKET, RayPacket, TraversalCounts};
-use super::generate::Mesh;
-use super::geom::ray::TraceRay;
-use super::real::{Real, Vector};
-use super::scene::{CameraSpec, FilmSize, Light, Material, Rgb, Scene};
 use crate::project::{Camera, CameraError};
+use crate::trace::bvh::{Bvh, PACKET, RayPacket, TraversalCounts};
+use crate::trace::geom::ray::TraceRay;
+use crate::trace::precision::{Real, Vector};
+use crate::trace::scene::generate::Mesh;
+use crate::trace::scene::{CameraSpec, FilmSize, Light, Material, Rgb, Scene};
 
 /// One ray: origin x, y, z then unit direction x, y, z.
 pub type RayF32 = [f32; 6];

@@ -107,7 +107,7 @@ const COUNT_VARS: [&str; 2] = ["TOOLKIT_TILE_COUNT", "SLURM_ARRAY_TASK_COUNT"];
 
 impl TileSpec {
     /// The tile, reading `env` sides through `var` (e.g. `|k| std::env::var(k).ok()`). The index
-    /// is not checked against the count here: [`super::region::Region::tile`] does that.
+    /// is not checked against the count here: [`crate::trace::film::region::Region::tile`] does that.
     pub fn resolve(&self, var: impl Fn(&str) -> Option<String>) -> Result<Tile, TileError> {
         let number = |what, name: &'static str, value: &str| {
             value.trim().parse::<u64>().map_err(|_| TileError::BadVar {

@@ -7,7 +7,7 @@
 //! full=640x480 crop=0,120,640,240 samples=16 seed=0 precision=f32 scene=9f3c2a1b44e0d7c2 toolkit=0.1.0
 //! ```
 //!
-//! `full` and `crop` place it; the rest identifies the render, so that [`super::merge`] refuses to
+//! `full` and `crop` place it; the rest identifies the render, so that [`crate::trace::film::merge`] refuses to
 //! put together parts of different scenes, sample counts, seeds, precisions or program versions, whose pixels
 //! would not join into the single-process image. The PNG is written by the `png` crate (which
 //! keeps text chunks, unlike `image`'s encoder) and replaced atomically through
@@ -19,10 +19,10 @@ use std::path::{Path, PathBuf};
 
 use image::RgbImage;
 
-use super::real::Precision;
-use super::region::Region;
-use super::sampling::Sampling;
 use crate::io::{self, ImageIoError};
+use crate::trace::camera::sampling::Sampling;
+use crate::trace::film::region::Region;
+use crate::trace::precision::Precision;
 
 /// The `tEXt` keyword of a part's placement.
 pub const KEYWORD: &str = "toolkit-part";

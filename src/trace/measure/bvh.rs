@@ -1,115 +1,16 @@
-//! What the tracer's accuracy costs in time, measured: `toolkit tradeoff precision` (f32 vs f64
-//! render time and pixel difference per scene, against the f64 render) and `toolkit tradeoff
-//! bvh` (BVH vs brute-force time per ray as the triangle count grows, with the log-log slopes).
+//! What the BVH saves, measured: `toolkit tradeoff bvh` (BVH vs brute-force time per ray as the
+//! triangle count grows, with the log-log slopes).
 
 use std::time::Instant;
 
 use glam::DVec3;
-use image::DynamicImage;
 
-use super::bvh::{Bvh, Primitive, TraversalCounts};
-use super::generate::Mesh;
-use super::geom::ray::TraceRay;
-use super::geom::triangle::TriangleGeom;
-use super::real::{Precision, Real, Vector};
-use super::render::{RenderError, RenderOptions, render};
-use super::scene::{CameraSpec, FilmSize, Light, Material, Rgb, Scene, Sphere};
-use crate::metrics::{self, CompareOptions};
+use crate::trace::bvh::{Bvh, Primitive, TraversalCounts};
+use crate::trace::geom::ray::TraceRay;
+use crate::trace::geom::triangle::TriangleGeom;
+use crate::trace::precision::{Real, Vector};
+use crate::trace::scene::generate::Mesh;
 use crate::tradeoff::{Measure, Row, Table, median_seconds};
-
-/// A generated hard scene: spheres of radius 1 and a closed 5120-triangle mesh, seen from 6
-/// units away, the whole scene (camera and lights included) moved `offset` from the origin, so
-/// f32's spacing there (offset·6e-8) approaches the scene's detail.
-pub fn far_scene(offset: f64) -> Scene {
-    let shift = DVec3::new(1.0, 0.7, 0.4).normalize() * offset;
-    let mut scene = Scene {
-        film: FilmSize {
-            width: 320,
-            height: 240,
-        },
-        camera: CameraSpec {
-            eye: shift + DVec3::new(0.0, 1.0, -6.0),
-            view_dir: DVec3::new(0.0, -0.15, 1.0),
-            half_angle_deg: 30.0,
-            ..CameraSpec::default()
-        },
-        background: Rgb::new(0.1, 0.2, 0.3),
-        ambient: Rgb::splat(0.2),
-        ..Scene::default()
-    };
-    let m = scene.add_material(Material {
-        ambient: Rgb::splat(0.2),
-        diffuse: Rgb::new(0.8, 0.5, 0.3),
-        specular: Rgb::splat(0.3),
-        phong_exponent: 30.0,
-        ..Material::default()
-    });
-    for k in 0..3 {
-        scene.spheres.push(Sphere {
-            center: shift + DVec3::new(-2.2 + 2.2 * k as f64, 0.0, 1.0 + k as f64),
-            radius: 1.0,
-            material: m,
-        });
-    }
-    Mesh::icosphere(4).add_to(&mut scene, shift + DVec3::new(0.0, -101.0, 3.0), 100.0, m);
-    scene.lights.push(Light::Point {
-        color: Rgb::splat(40.0),
-        position: shift + DVec3::new(-3.0, 5.0, -3.0),
-    });
-    scene
-}
-
-/// f32 against f64 on each (name, scene): median render time of `runs`, and the f32 image's
-/// difference from the f64 one (pixels more than one level off, largest difference in levels,
-/// PSNR).
-pub fn precision_tradeoff(scenes: &[(String, Scene)], runs: usize) -> Result<Table, RenderError> {
-    let mut rows = Vec::new();
-    for (name, scene) in scenes {
-        let mut renders = Vec::new();
-        for precision in [Precision::F64, Precision::F32] {
-            let opts = RenderOptions {
-                precision,
-                ..RenderOptions::default()
-            };
-            let (seconds, r) = median_seconds(runs, || render(scene, &opts));
-            renders.push((precision, seconds, r?.film.to_rgb8()));
-        }
-        let reference = &renders[0].2;
-        for (precision, seconds, img) in &renders {
-            let (mut off, mut max) = (0usize, 0u8);
-            for (a, b) in img.pixels().zip(reference.pixels()) {
-                let d = (0..3).map(|c| a.0[c].abs_diff(b.0[c])).max().unwrap_or(0);
-                off += (d > 1) as usize;
-                max = max.max(d);
-            }
-            let c = metrics::compare(
-                &DynamicImage::ImageRgb8(img.clone()),
-                &DynamicImage::ImageRgb8(reference.clone()),
-                &CompareOptions::default(),
-            )
-            .expect("same size");
-            rows.push(Row {
-                setting: format!("{name} {precision}"),
-                seconds: *seconds,
-                values: vec![off as f64, f64::from(max), c.psnr_db],
-            });
-        }
-    }
-    Ok(Table {
-        job: format!(
-            "toolkit trace in f64 and f32, median of {runs} renders per scene (all cores)"
-        ),
-        reference: "the same scene rendered in f64".into(),
-        knob: "scene precision".into(),
-        measures: vec![
-            Measure::new("pixels>1", "", false),
-            Measure::new("max", "levels", false),
-            Measure::new("psnr", "dB", true),
-        ],
-        charted: 0,
-        rows,
-    })
-}
 
 /// BVH against brute force, per ray, on icospheres of 20·4ⁿ triangles up to `max_triangles`
 /// (rays from random points inside, so every ray hits): brute force stops once one of its
@@ -256,15 +157,5 @@ mod tests {
         let t = bvh_tradeoff(5120, 200, 10.0);
         assert_eq!(t.rows.len(), 2 * 5);
         assert!(t.job.contains("slope"));
-    }
-
-    #[test]
-    fn far_scene_shows_f32_losing_digits() {
-        let near = precision_tradeoff(&[("near".into(), far_scene(0.0))], 1).unwrap();
-        let far = precision_tradeoff(&[("far".into(), far_scene(1e5))], 1).unwrap();
-        // Rows: f64 (0 off by construction), then f32.
-        assert_eq!(near.rows[0].values[0], 0.0);
-        assert!(near.rows[1].values[0] < 10.0, "{:?}", near.rows[1]);
-        assert!(far.rows[1].values[0] > 100.0, "{:?}", far.rows[1]);
     }
 }

@@ -1,4 +1,4 @@
-//! Assembling part files ([`super::part`]) into the whole image.
+//! Assembling part files ([`crate::trace::film::part`]) into the whole image.
 //!
 //! Parts must agree on everything but their crop (full size, samples, seed, precision, scene,
 //! version), must
@@ -11,9 +11,9 @@ use std::path::PathBuf;
 
 use image::{DynamicImage, RgbImage, RgbaImage};
 
-use super::part::Placement;
-use super::region::Region;
 use crate::io::DEFAULT_MAX_PIXELS;
+use crate::trace::film::part::Placement;
+use crate::trace::film::region::Region;
 
 /// One part read from a file.
 #[derive(Debug, Clone)]
@@ -191,8 +191,8 @@ pub fn merge(parts: &[Part], allow_missing: bool) -> Result<Merged, MergeError> 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::trace::real::Precision;
-    use crate::trace::sampling::Sampling;
+    use crate::trace::camera::sampling::Sampling;
+    use crate::trace::precision::Precision;
 
     /// A part of an 8×6 image holding `crop`, each pixel (x, y) = [x, y, 7] in full coordinates.
     fn part(name: &str, crop: &str) -> Part {

@@ -8,26 +8,13 @@
 //! a light at a finite distance stop a small *fraction* short of it ([`SHADOW_EPSILON`]), which is
 //! scale-free.
 
-use super::geom::SurfaceRows;
-use super::lanes::{self, Rows};
-use super::real::{Real, Vector};
-
-pub use super::real::gamma;
+use crate::trace::geom::surface::{SurfacePoint, SurfaceRows};
+use crate::trace::lanes::{self, Rows};
+use crate::trace::precision::{Real, Vector};
 
 /// Fraction of a shadow segment left out at the light's end (pbrt-v4's `ShadowEpsilon`), so the
 /// light's own position is never counted as a blocker.
 pub const SHADOW_EPSILON: f64 = 1e-4;
-
-/// A surface point with its rounding-error bound and geometric normal: what a ray is spawned from.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SurfacePoint<R: Real> {
-    /// The computed hit point.
-    pub p: R::V,
-    /// Per-axis bound on |computed − exact|.
-    pub error: R::V,
-    /// Unit geometric normal (either orientation).
-    pub normal: R::V,
-}
 
 impl<R: Real> SurfacePoint<R> {
     /// The origin for a ray leaving in direction `w`: offset along the normal, toward `w`'s side,

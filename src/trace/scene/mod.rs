@@ -10,6 +10,9 @@
 //! [`Scene::materials`], so a reader appends a material when the file sets one and tags later
 //! primitives with it.
 
+pub mod demo;
+pub mod generate;
+
 use std::path::{Path, PathBuf};
 
 use glam::DVec3;
