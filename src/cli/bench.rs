@@ -4,7 +4,6 @@
 //! interleaved with another program's timings.
 
 use std::process::ExitCode;
-use std::time::Instant;
 
 use clap::{Subcommand, ValueEnum};
 use image::DynamicImage;
@@ -12,6 +11,8 @@ use serde::Serialize;
 use toolkit::color::invert::{self, ClampMode, ClampStats, InvertOptions, LumaMode, Quantize};
 use toolkit::pattern::photo_like;
 use toolkit::resample::{Colorspace, Filter, RotateOptions, rotate};
+
+use toolkit::timing::Timing;
 
 use super::common::{InputOptions, print_json};
 use super::resize::PrecisionArg;
@@ -72,50 +73,6 @@ struct RotateArgs {
     json: bool,
     #[command(flatten)]
     input: InputOptions,
-}
-
-/// Median, extremes and every sample of repeated timed runs, in milliseconds.
-#[derive(Debug, Serialize)]
-struct Timing {
-    median_ms: f64,
-    min_ms: f64,
-    max_ms: f64,
-    samples_ms: Vec<f64>,
-}
-
-impl Timing {
-    /// Runs `setup` (untimed) then `f` (timed) on `state`, `warmup + repeat` times, keeping the
-    /// last `repeat` times and `f`'s last result.
-    fn measure<S, T>(
-        warmup: usize,
-        repeat: usize,
-        state: &mut S,
-        mut setup: impl FnMut(&mut S),
-        mut f: impl FnMut(&mut S) -> anyhow::Result<T>,
-    ) -> anyhow::Result<(Timing, T)> {
-        anyhow::ensure!(repeat > 0, "--repeat 0: expected at least 1 run");
-        let mut samples_ms = Vec::with_capacity(repeat);
-        let mut last = None;
-        for run in 0..warmup + repeat {
-            setup(state);
-            let start = Instant::now();
-            let out = f(state)?;
-            let ms = start.elapsed().as_secs_f64() * 1e3;
-            if run >= warmup {
-                samples_ms.push(ms);
-            }
-            last = Some(out);
-        }
-        let mut sorted = samples_ms.clone();
-        sorted.sort_by(f64::total_cmp);
-        let timing = Timing {
-            median_ms: median(&sorted),
-            min_ms: sorted[0],
-            max_ms: sorted[sorted.len() - 1],
-            samples_ms,
-        };
-        Ok((timing, last.expect("at least one run")))
-    }
 }
 
 /// A pool of `threads` workers (default: one per logical CPU).
@@ -215,13 +172,14 @@ fn run_rotate(args: RotateArgs) -> anyhow::Result<ExitCode> {
         precision: args.precision.into(),
         ..RotateOptions::new(args.degrees)
     };
+    anyhow::ensure!(args.repeat > 0, "--repeat 0: expected at least 1 run");
     let pool = pool(args.threads)?;
     let (timing, out) = Timing::measure(
         args.warmup,
         args.repeat,
         &mut (),
         |_| (),
-        |_| Ok(pool.install(|| rotate(&src, &options))?),
+        |_| Ok::<_, anyhow::Error>(pool.install(|| rotate(&src, &options))?),
     )?;
     let pixels = f64::from(out.width()) * f64::from(out.height());
     let report = serde_json::json!({
@@ -288,6 +246,7 @@ fn run_invert(args: InvertArgs) -> anyhow::Result<ExitCode> {
         Layout::Rgb16 => DynamicImage::ImageRgb16(src.to_rgb16()),
         Layout::Rgba16 => DynamicImage::ImageRgba16(src.to_rgba16()),
     };
+    anyhow::ensure!(args.repeat > 0, "--repeat 0: expected at least 1 run");
     let pool = pool(args.threads)?;
     // One work buffer, refilled by copying: no allocation or page fault inside the timed region.
     let (timing, stats) = Timing::measure(
@@ -295,7 +254,7 @@ fn run_invert(args: InvertArgs) -> anyhow::Result<ExitCode> {
         args.repeat,
         &mut src.clone(),
         |work| copy_pixels(&src, work),
-        |work| Ok(pool.install(|| invert::invert_image(work, &options))?),
+        |work| Ok::<_, anyhow::Error>(pool.install(|| invert::invert_image(work, &options))?),
     )?;
     let pixels = f64::from(src.width()) * f64::from(src.height());
     let report = Report {
@@ -338,25 +297,5 @@ fn copy_pixels(src: &DynamicImage, dst: &mut DynamicImage) {
         (DynamicImage::ImageRgb16(s), DynamicImage::ImageRgb16(d)) => d.copy_from_slice(s),
         (DynamicImage::ImageRgba16(s), DynamicImage::ImageRgba16(d)) => d.copy_from_slice(s),
         (s, d) => *d = s.clone(),
-    }
-}
-
-fn median(sorted: &[f64]) -> f64 {
-    let n = sorted.len();
-    if n % 2 == 1 {
-        sorted[n / 2]
-    } else {
-        (sorted[n / 2 - 1] + sorted[n / 2]) / 2.0
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn median_of_odd_and_even_counts() {
-        assert_eq!(median(&[1.0, 2.0, 9.0]), 2.0);
-        assert_eq!(median(&[1.0, 2.0, 4.0, 9.0]), 3.0);
     }
 }

@@ -68,15 +68,3 @@ pub fn write_json(
     writeln!(out, "{text}").context("cannot write the report")?;
     Ok(())
 }
-
-/// Parse `WxH` (for example `640x480`) into a size of at least 1x1.
-pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
-    let bad = || format!("invalid size '{s}': expected WxH with positive integers, like 640x480");
-    let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
-    let w: u32 = w.trim().parse().map_err(|_| bad())?;
-    let h: u32 = h.trim().parse().map_err(|_| bad())?;
-    if w == 0 || h == 0 {
-        return Err(bad());
-    }
-    Ok((w, h))
-}

@@ -10,7 +10,8 @@ use toolkit::project::{
     parse_angle_deg, parse_length_mm,
 };
 
-use super::common::{parse_size, print_json};
+use super::common::print_json;
+use toolkit::io::parse_size;
 
 /// Arguments of `toolkit fov`.
 #[derive(Debug, clap::Args)]

@@ -4,7 +4,8 @@ use std::process::ExitCode;
 
 use toolkit::pattern::{self, Pattern, PatternOptions};
 
-use super::common::{OutputOptions, parse_size};
+use super::common::OutputOptions;
+use toolkit::io::parse_size;
 
 /// Arguments of `toolkit pattern`.
 #[derive(Debug, clap::Args)]

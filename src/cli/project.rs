@@ -14,8 +14,9 @@ use toolkit::project::{
     Projected, Projection, Sensor, View, Wireframe, parse_points, parse_vec3, sheet,
 };
 
-use super::common::{OutputOptions, parse_size, write_json};
+use super::common::{OutputOptions, write_json};
 use super::fov::{AxisArg, angle, length, sensor};
+use toolkit::io::parse_size;
 
 /// Arguments of `toolkit project`.
 #[derive(Debug, clap::Args)]

@@ -5,8 +5,9 @@ use std::process::ExitCode;
 use clap::{ArgGroup, ValueEnum};
 use toolkit::resample::{self, Colorspace, Edge, Filter, Fit, Precision, ResizeOptions, SizeSpec};
 
-use super::common::{InputOptions, OutputOptions, parse_size};
+use super::common::{InputOptions, OutputOptions};
 use super::filters::parse_filter;
+use toolkit::io::parse_size;
 
 /// Arguments of `toolkit resize`.
 #[derive(Debug, clap::Args)]

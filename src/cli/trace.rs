@@ -89,7 +89,7 @@ impl From<PrecisionArg> for Precision {
 
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let start = Instant::now();
-    let scene = load(&args)?;
+    let (scene, fingerprint) = load(&args)?;
     let parse_time = start.elapsed();
     let sampling = Sampling::new(args.samples, args.seed)?;
     if args.explain {
@@ -145,13 +145,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let start = Instant::now();
     if let Some((region, _)) = part {
         let full = (scene.film.width, scene.film.height);
-        let placement = Placement::new(
-            full,
-            region,
-            sampling,
-            args.precision.into(),
-            scene_fingerprint(&args)?,
-        );
+        let placement = Placement::new(full, region, sampling, args.precision.into(), fingerprint);
         part::write_part(&out, &rendered.film.to_rgb8(), &placement)?;
     } else {
         let img = rendered.film.to_image(format.holds_float());
@@ -181,13 +175,16 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// The scene file's scene (warnings on stderr), or the demo.
-fn load(args: &Args) -> anyhow::Result<Scene> {
+/// The scene file's scene (warnings on stderr) and the fingerprint of the bytes it was read from,
+/// or the demo.
+fn load(args: &Args) -> anyhow::Result<(Scene, String)> {
     let Some(path) = &args.scene else {
-        return Ok(demo::scene());
+        return Ok((demo::scene(), format!("demo-{}", env!("CARGO_PKG_VERSION"))));
     };
-    let parsed = parse::read_scene(
-        path,
+    let bytes = parse::read_bytes(path)?;
+    let parsed = parse::parse_bytes(
+        &bytes,
+        &path.display().to_string(),
         Options {
             strict: args.strict,
         },
@@ -195,7 +192,7 @@ fn load(args: &Args) -> anyhow::Result<Scene> {
     for w in &parsed.warnings {
         eprintln!("toolkit: warning: {w}");
     }
-    Ok(parsed.scene)
+    Ok((parsed.scene, part::fingerprint(&bytes)))
 }
 
 /// The rectangle of a `--tile` or `--crop` render and the name it adds to the default output
@@ -226,18 +223,6 @@ fn part_region(args: &Args, scene: &Scene) -> anyhow::Result<Option<(Region, Str
     let region = Region::parse_crop(crop, w, h)?;
     let name = format!("crop-{}", region.to_string().replace(',', "-"));
     Ok(Some((region, name)))
-}
-
-/// What identifies the scene in a part file: the scene file's bytes, or the demo.
-fn scene_fingerprint(args: &Args) -> anyhow::Result<String> {
-    match &args.scene {
-        None => Ok(format!("demo-{}", env!("CARGO_PKG_VERSION"))),
-        Some(path) => {
-            let bytes = std::fs::read(path)
-                .with_context(|| format!("{}: cannot read the scene again", path.display()))?;
-            Ok(part::fingerprint(&bytes))
-        }
-    }
 }
 
 /// A progress bar on stderr when it is a terminal and not silenced.

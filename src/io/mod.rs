@@ -18,12 +18,14 @@ mod atomic;
 mod error;
 mod format;
 mod read;
+mod size;
 mod write;
 
 pub use atomic::write_atomically;
 pub use error::ImageIoError;
 pub use format::OutputFormat;
 pub use read::{DEFAULT_MAX_PIXELS, ReadOptions, read_image, read_image_from_bytes};
+pub use size::{ImageSize, SizeError, parse_size};
 pub use write::{WriteReport, encode_image, write_image};
 
 use std::fmt;

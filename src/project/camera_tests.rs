@@ -1,3 +1,5 @@
+//! The camera's tests: each projection and ray checked against hand-computed values.
+
 use glam::{DVec2, DVec3};
 use proptest::prelude::*;
 

@@ -33,7 +33,8 @@ use super::transfer::Colorspace;
 use crate::color::srgb;
 use crate::metrics::{self, CompareOptions, MetricsError};
 use crate::pattern::{self, Pattern, PatternError, PatternOptions};
-use crate::tradeoff::{Measure, Row, Table, median_seconds};
+use crate::timing::median_seconds;
+use crate::tradeoff::{Measure, Row, Table};
 
 /// The job measured by [`filter_tradeoff`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -1,11 +1,30 @@
 //! Vectors of many rays or hits stored lanes last (`rows[axis][lane]`), and the few vector
 //! operations the packet paths need on them.
 //!
-//! Why: the packet paths (`bvh/packet.rs`, `integrator_packet.rs`) must give each lane the bits
+//! Why: the packet paths (`bvh/packet.rs`, `shade/packet.rs`) must give each lane the bits
 //! the single-ray code gets from glam's `Vec3`/`DVec3`, while letting the compiler turn a
 //! whole row into vector instructions. So each operation here is glam's, component by component
 //! and in glam's order (`dot` is `(x·x′ + y·y′) + z·z′`), written as loops over the lanes; Rust
 //! never fuses or reassociates floating point, so the lane results are the scalar ones.
+//!
+//! # Rules for every lane loop (here, in `bvh/packet.rs`, `geom/triangle.rs`, `shade/`)
+//!
+//! * **Bit for bit.** Each lane-wise twin of a scalar function (`complete_lanes`,
+//!   `offset_origins`, `RayPacket::new`/`parallel`, `add_lit_terms`) does the scalar function's
+//!   operations in its order, and a test compares the two on every lane. No FMA is enabled and
+//!   `mul_add` is never written, so the dispatched compilations (AVX2, AVX-512) round alike.
+//! * **Nothing left out of the dispatched code.** Helpers the compiler may not inline into a
+//!   `multiversion` compilation (`Iterator::any`'s `try_fold`, `array::from_fn`, `array::map`,
+//!   a closure handed on) then run as baseline code; the hot spots are plain loops. Check with
+//!   `objdump` that a dispatched traversal calls nothing but `memcpy`.
+//! * **No masked stores.** `if on { new } else { old }` written back to memory compiles to a
+//!   masked store (`vmaskmovps`), fast on Intel and ~17 cycles on AMD Zen: write a select with
+//!   no reload of the destination, add −0 to keep a lane's sum exactly, or skip the fold when no
+//!   lane takes part.
+//! * **Rows built whole.** A row that a branch fills completely is built there, not cleared
+//!   first and then filled (each clear was a `memset`); rows gathered lane by lane make the
+//!   next row load wait on store forwarding, so when every lane holds the same value the row is
+//!   built from it whole (`complete_packet`'s one-triangle case).
 
 use crate::trace::precision::{Real, Vector};
 

@@ -1,6 +1,6 @@
 //! The vector forms of [`super::kernel`]'s loops, with AVX-512 intrinsics: with its sibling
-//! [`super::avx512_footprint`], the crate's only `unsafe` code (as tiny-skia keeps its own in
-//! `wide/`).
+//! [`super::avx512_footprint`], one of the few files allowed `unsafe` code (the list is in
+//! `src/lib.rs`; as tiny-skia keeps its own in `wide/`).
 //!
 //! Why intrinsics: the speed of this path is two instructions LLVM does not reach from scalar
 //! code, `vpdpwssd` (a multiply of 16-bit pairs added into 32-bit lanes: 32 taps per

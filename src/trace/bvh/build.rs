@@ -15,7 +15,7 @@
 
 use rayon::prelude::*;
 
-use super::Primitive;
+use super::primitive::Primitive;
 use crate::trace::geom::bounds::Bounds;
 use crate::trace::precision::{Real, Vector};
 

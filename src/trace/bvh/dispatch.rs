@@ -1,4 +1,4 @@
-//! The BVH's two queries compiled a second time for AVX2 and chosen at run time
+//! The BVH's public queries, each compiled a second time for AVX2 and chosen at run time
 //! (`multiversion`, as the resampler's kernels): the crate builds for baseline x86-64 (SSE2),
 //! where a wide node's eight f32 child boxes (or four f64 ones) take two 128-bit registers per
 //! row and most operations need a register copy first; with AVX2 a row is one 256-bit register
@@ -12,10 +12,84 @@
 
 use multiversion::multiversion;
 
-use super::packet::PacketBest;
-use super::{Bvh, PACKET, PrimitiveHit, RayPacket, TraversalCounts};
+use super::packet::{PACKET, PacketBest, RayPacket};
+use super::packet_hits::PacketHits;
+use super::primitive::{PrimitiveHit, TraversalCounts};
+use super::tree::Bvh;
+use crate::trace::geom::SurfaceHit;
 use crate::trace::geom::ray::TraceRay;
 use crate::trace::precision::Real;
+
+impl<R: Real> Bvh<R> {
+    /// The closest hit in `(0, t_max)`.
+    pub fn closest_hit(
+        &self,
+        ray: &TraceRay<R>,
+        t_max: R,
+        counts: &mut TraversalCounts,
+    ) -> Option<SurfaceHit<R>> {
+        let (index, hit) = self.closest(ray, t_max, counts)?;
+        Some(self.complete(ray, index, &hit))
+    }
+
+    /// The closest hit's primitive index (in leaf order) and distance, without completing it:
+    /// what the property tests compare with brute force.
+    pub fn closest(
+        &self,
+        ray: &TraceRay<R>,
+        t_max: R,
+        counts: &mut TraversalCounts,
+    ) -> Option<(usize, PrimitiveHit<R>)> {
+        closest(self, ray, t_max, counts)
+    }
+
+    /// Whether anything lies on the ray in `(0, t_max)`; the traversal stops at the first leaf
+    /// holding a blocker.
+    pub fn any_hit(&self, ray: &TraceRay<R>, t_max: R, counts: &mut TraversalCounts) -> bool {
+        any_hit(self, ray, t_max, counts)
+    }
+
+    /// [`Bvh::closest`] for each ray of a packet (lane `l` answers its ray `l`; lanes past
+    /// `rays.len()` are `None`): the same primitive and distance as one ray at a time.
+    pub fn closest_packet(
+        &self,
+        rays: &RayPacket<R>,
+        t_max: R,
+        counts: &mut TraversalCounts,
+    ) -> [Option<(usize, PrimitiveHit<R>)>; PACKET] {
+        let best = closest_packet(self, rays, t_max, counts);
+        let mut out = [None; PACKET];
+        for (l, out) in out.iter_mut().enumerate() {
+            *out = best.hit(self, l);
+        }
+        out
+    }
+
+    /// [`Bvh::any_hit`] for each ray of a packet, ray `l` limited to `t_max[l]` (one limit per
+    /// ray). A ray whose limit is −∞ is not cast (it answers `false` and does no work), so a
+    /// packet can keep its rays in the lanes of the rays they serve.
+    pub fn any_hit_packet(
+        &self,
+        rays: &RayPacket<R>,
+        t_max: &[R],
+        counts: &mut TraversalCounts,
+    ) -> [bool; PACKET] {
+        any_hit_packet(self, rays, t_max, counts)
+    }
+
+    /// [`Bvh::closest_hit`] for each ray of a packet: [`Bvh::closest_packet`] completed. Inlined
+    /// into its caller, the renderer's vectorised tile loop.
+    #[inline(always)]
+    pub fn closest_hit_packet(
+        &self,
+        rays: &RayPacket<R>,
+        t_max: R,
+        counts: &mut TraversalCounts,
+    ) -> PacketHits<R> {
+        let best = closest_packet(self, rays, t_max, counts);
+        self.complete_packet(rays, &best)
+    }
+}
 
 /// [`Bvh::closest`] for the best target this CPU has.
 #[multiversion(targets("x86_64+avx2+bmi1+bmi2+lzcnt+popcnt"))]

@@ -30,8 +30,9 @@
 use arrayvec::ArrayVec;
 
 use super::build::MAX_LEAF;
+use super::primitive::{Best, Primitive, PrimitiveHit, TraversalCounts, cull_limit};
+use super::tree::{Bvh, STACK};
 use super::wide::{EMPTY, LEAF, W, WideNode};
-use super::{Best, Bvh, Primitive, PrimitiveHit, STACK, TraversalCounts, cull_limit};
 use crate::trace::geom::ray::TraceRay;
 use crate::trace::geom::triangle::{LaneHits, TriangleLanes, sheared_lanes};
 use crate::trace::precision::{Real, Vector, gamma};
@@ -526,34 +527,6 @@ impl<R: Real> LeafVisit<R> for AnyHit<'_, R> {
 }
 
 impl<R: Real> Bvh<R> {
-    /// [`Bvh::closest`] for each ray of a packet (lane `l` answers its ray `l`; lanes past
-    /// `rays.len()` are `None`): the same primitive and distance as one ray at a time.
-    pub fn closest_packet(
-        &self,
-        rays: &RayPacket<R>,
-        t_max: R,
-        counts: &mut TraversalCounts,
-    ) -> [Option<(usize, PrimitiveHit<R>)>; PACKET] {
-        let best = super::dispatch::closest_packet(self, rays, t_max, counts);
-        let mut out = [None; PACKET];
-        for (l, out) in out.iter_mut().enumerate() {
-            *out = best.hit(self, l);
-        }
-        out
-    }
-
-    /// [`Bvh::any_hit`] for each ray of a packet, ray `l` limited to `t_max[l]` (one limit per
-    /// ray). A ray whose limit is −∞ is not cast (it answers `false` and does no work), so a
-    /// packet can keep its rays in the lanes of the rays they serve.
-    pub fn any_hit_packet(
-        &self,
-        rays: &RayPacket<R>,
-        t_max: &[R],
-        counts: &mut TraversalCounts,
-    ) -> [bool; PACKET] {
-        super::dispatch::any_hit_packet(self, rays, t_max, counts)
-    }
-
     /// [`Bvh::closest_packet`] as written, inlined into each compilation `dispatch.rs`
     /// chooses from.
     #[inline(always)]

@@ -6,7 +6,9 @@
 //! completed by [`complete_lanes`] in one pass, and the shading passes read the rows.
 
 use super::packet::{NO_HIT, PacketBest};
-use super::{Bvh, PACKET, Primitive, RayPacket, TraversalCounts};
+use super::packet::{PACKET, RayPacket};
+use super::primitive::Primitive;
+use super::tree::Bvh;
 use crate::trace::geom::triangle::complete_lanes;
 use crate::trace::geom::{SurfaceHit, SurfaceRows};
 use crate::trace::lanes::{self, Rows};
@@ -42,22 +44,13 @@ impl<R: Real> PacketHits<R> {
 }
 
 impl<R: Real> Bvh<R> {
-    /// [`Bvh::closest_hit`] for each ray of a packet: [`Bvh::closest_packet`] completed. Inlined
-    /// into its caller, the renderer's vectorised tile loop.
-    #[inline(always)]
-    pub fn closest_hit_packet(
-        &self,
-        rays: &RayPacket<R>,
-        t_max: R,
-        counts: &mut TraversalCounts,
-    ) -> PacketHits<R> {
-        let best = super::dispatch::closest_packet(self, rays, t_max, counts);
-        self.complete_packet(rays, &best)
-    }
-
     /// Complete the packet's hits `best`: triangles lane-wise, spheres one by one.
     #[inline(always)]
-    fn complete_packet(&self, rays: &RayPacket<R>, best: &PacketBest<R>) -> PacketHits<R> {
+    pub(super) fn complete_packet(
+        &self,
+        rays: &RayPacket<R>,
+        best: &PacketBest<R>,
+    ) -> PacketHits<R> {
         let mut mask = 0u32;
         let mut t = [R::INFINITY; PACKET];
         // Which lanes hit, and whether they all hit one primitive (most blocks of a floor or

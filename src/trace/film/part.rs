@@ -19,9 +19,9 @@ use std::path::{Path, PathBuf};
 
 use image::RgbImage;
 
-use crate::io::{self, ImageIoError};
+use crate::io::{self, ImageIoError, ImageSize};
 use crate::trace::camera::sampling::Sampling;
-use crate::trace::film::region::Region;
+use crate::trace::film::region::{Region, RegionError};
 use crate::trace::precision::Precision;
 
 /// The `tEXt` keyword of a part's placement.
@@ -82,19 +82,29 @@ impl Placement {
     }
 
     /// Parse the text written by `Display`.
-    pub fn parse(text: &str) -> Result<Placement, String> {
-        let get = |key: &str| {
+    pub fn parse(text: &str) -> Result<Placement, PlacementError> {
+        let get = |key: &'static str| {
             text.split_whitespace()
                 .find_map(|w| w.strip_prefix(key)?.strip_prefix('='))
-                .ok_or_else(|| format!("no {key}= in '{text}'"))
+                .ok_or_else(|| PlacementError::Missing {
+                    key,
+                    text: text.to_string(),
+                })
         };
-        let bad = |key: &str, what: &str| format!("{key}= in '{text}': expected {what}");
-        let (w, h) = get("full")?
-            .split_once('x')
-            .and_then(|(w, h)| Some((w.parse::<u32>().ok()?, h.parse::<u32>().ok()?)))
-            .ok_or_else(|| bad("full", "WIDTHxHEIGHT"))?;
+        let bad = |key: &'static str, expected: &'static str| PlacementError::Invalid {
+            key,
+            expected,
+            text: text.to_string(),
+        };
+        let full: ImageSize = get("full")?
+            .parse()
+            .map_err(|_| bad("full", "WIDTHxHEIGHT"))?;
+        let (w, h) = (full.width, full.height);
         let crop =
-            Region::parse_crop(get("crop")?, w, h).map_err(|e| format!("in '{text}': {e}"))?;
+            Region::parse_crop(get("crop")?, w, h).map_err(|source| PlacementError::Crop {
+                text: text.to_string(),
+                source,
+            })?;
         Ok(Placement {
             full: (w, h),
             crop,
@@ -109,6 +119,37 @@ impl Placement {
             toolkit: get("toolkit")?.to_string(),
         })
     }
+}
+
+/// Why a part's placement text cannot be read.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum PlacementError {
+    /// A key is missing.
+    #[error("no {key}= in '{text}'")]
+    Missing {
+        /// The key.
+        key: &'static str,
+        /// The whole text.
+        text: String,
+    },
+    /// A key's value is not what it must be.
+    #[error("{key}= in '{text}': expected {expected}")]
+    Invalid {
+        /// The key.
+        key: &'static str,
+        /// What the value must be.
+        expected: &'static str,
+        /// The whole text.
+        text: String,
+    },
+    /// The crop does not fit the full size.
+    #[error("in '{text}': {source}")]
+    Crop {
+        /// The whole text.
+        text: String,
+        /// Why the crop does not fit.
+        source: RegionError,
+    },
 }
 
 impl fmt::Display for Placement {
@@ -154,13 +195,13 @@ pub enum PartError {
     #[error(
         "{}: no placement: expected a part written by `toolkit trace --tile` or `--crop` (a PNG with a tEXt '{KEYWORD}' chunk){}",
         path.display(),
-        detail.as_deref().map(|d| format!("; {d}")).unwrap_or_default()
+        detail.as_ref().map(|d| format!("; {d}")).unwrap_or_default()
     )]
     NoPlacement {
         /// The part file.
         path: PathBuf,
         /// What was wrong with the metadata found, if any.
-        detail: Option<String>,
+        detail: Option<PlacementError>,
     },
     /// Pixels that do not match the placement.
     #[error("{}: {message}", path.display())]
@@ -285,6 +326,7 @@ mod tests {
         assert!(
             Placement::parse("full=8x4 samples=1")
                 .unwrap_err()
+                .to_string()
                 .contains("crop=")
         );
         assert!(

@@ -5,12 +5,13 @@ use std::time::Instant;
 
 use glam::DVec3;
 
+use crate::timing::median_seconds;
 use crate::trace::bvh::{Bvh, Primitive, TraversalCounts};
 use crate::trace::geom::ray::TraceRay;
 use crate::trace::geom::triangle::TriangleGeom;
 use crate::trace::precision::{Real, Vector};
 use crate::trace::scene::generate::Mesh;
-use crate::tradeoff::{Measure, Row, Table, median_seconds};
+use crate::tradeoff::{Measure, Row, Table};
 
 /// BVH against brute force, per ray, on icospheres of 20·4ⁿ triangles up to `max_triangles`
 /// (rays from random points inside, so every ray hits): brute force stops once one of its

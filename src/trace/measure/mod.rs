@@ -7,9 +7,12 @@
 //! * [`samples`]: antialiasing samples per pixel against error and time (`tradeoff samples`).
 //! * [`precision`]: f32 against f64 geometry (`tradeoff precision`).
 //! * [`bvh`]: the BVH against brute force as the triangle count grows (`tradeoff bvh`).
+//! * [`bench`]: `bench trace`'s measurement per thread count (BVH builds, the cast, the shaded
+//!   render), timed by [`crate::timing`].
 //! * [`throughput`]: closest-hit rays per second on a fixed batch of rays, shared with the peer
 //!   scripts (`bench trace`).
 
+pub mod bench;
 pub mod bvh;
 pub mod precision;
 pub mod samples;

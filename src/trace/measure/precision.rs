@@ -5,11 +5,12 @@ use glam::DVec3;
 use image::DynamicImage;
 
 use crate::metrics::{self, CompareOptions};
+use crate::timing::median_seconds;
 use crate::trace::precision::Precision;
 use crate::trace::render::{RenderError, RenderOptions, render};
 use crate::trace::scene::generate::Mesh;
 use crate::trace::scene::{CameraSpec, FilmSize, Light, Material, Rgb, Scene, Sphere};
-use crate::tradeoff::{Measure, Row, Table, median_seconds};
+use crate::tradeoff::{Measure, Row, Table};
 
 /// A generated hard scene: spheres of radius 1 and a closed 5120-triangle mesh, seen from 6
 /// units away, the whole scene (camera and lights included) moved `offset` from the origin, so

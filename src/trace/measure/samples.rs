@@ -8,10 +8,11 @@
 //! regions are exact at one sample), so the errors measure the aliasing left on them.
 
 use crate::metrics::{self, CompareOptions, MetricsError};
+use crate::timing::median_seconds;
 use crate::trace::camera::sampling::{SamplesError, Sampling};
 use crate::trace::render::{RenderError, RenderOptions, render};
 use crate::trace::scene::Scene;
-use crate::tradeoff::{Measure, Row, Table, median_seconds};
+use crate::tradeoff::{Measure, Row, Table};
 use image::DynamicImage;
 
 /// The job measured by [`samples_tradeoff`].

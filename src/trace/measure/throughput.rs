@@ -125,6 +125,63 @@ pub fn cast<R: Real>(bvh: &Bvh<R>, rays: &[RayF32], width: usize, casting: Casti
         })
 }
 
+/// The files a peer script reads to cast the same rays through the same mesh (`--write-rays`):
+/// `rays.npy` (N × 6 f32: origin, direction), `vertices.npy` (f32), `faces.npy` (i32) and
+/// `camera.json` (eye, target, up, vertical field of view, size, directional lights). The peers
+/// take a triangle mesh, so a scene with spheres is refused (`Err` gives their count).
+pub fn peer_files(scene: &Scene, rays: &[RayF32]) -> Result<Vec<(&'static str, Vec<u8>)>, usize> {
+    if !scene.spheres.is_empty() {
+        return Err(scene.spheres.len());
+    }
+    let verts = scene.vertices.iter().flat_map(|v| v.as_vec3().to_array());
+    let faces: Vec<u8> = scene
+        .triangles
+        .iter()
+        .flat_map(|t| t.vertices)
+        .flat_map(|i| (i as i32).to_le_bytes())
+        .collect();
+    let c = &scene.camera;
+    let directional: Vec<_> = scene
+        .lights
+        .iter()
+        .filter_map(|l| match l {
+            Light::Directional { color, direction } => Some(serde_json::json!({
+                "color": [color.x, color.y, color.z],
+                "direction": direction.to_array(),
+            })),
+            _ => None,
+        })
+        .collect();
+    let camera = serde_json::json!({
+        "eye": c.eye.to_array(),
+        "target": (c.eye + c.view_dir.normalize()).to_array(),
+        "up": c.up.to_array(),
+        "fov_y_deg": 2.0 * c.half_angle_deg,
+        "width": scene.film.width,
+        "height": scene.film.height,
+        "directional_lights": directional,
+    });
+    Ok(vec![
+        (
+            "rays.npy",
+            npy(
+                "<f4",
+                &[rays.len(), 6],
+                &f32_bytes(rays.iter().flatten().copied()),
+            ),
+        ),
+        (
+            "vertices.npy",
+            npy("<f4", &[scene.vertices.len(), 3], &f32_bytes(verts)),
+        ),
+        ("faces.npy", npy("<i4", &[scene.triangles.len(), 3], &faces)),
+        (
+            "camera.json",
+            serde_json::to_vec_pretty(&camera).expect("JSON of plain values"),
+        ),
+    ])
+}
+
 /// A unit icosphere of 20·4ⁿ triangles (n = 8: 1 310 720) at the origin, seen from 3 units away
 /// with a 15° half-angle, so it covers about two thirds of a 16:9 frame; white diffuse under one
 /// directional light, as the course's dragon is lit.

@@ -10,10 +10,10 @@ use std::sync::Arc;
 
 use glam::DVec3;
 
-use super::Syntax;
 use super::command::Command;
 use super::diagnostic::{ParseError, Position, Warning, WarningKind};
 use super::lexer::Line;
+use super::syntax::Syntax;
 
 /// A cursor over the arguments of one line.
 #[derive(Debug)]
@@ -61,7 +61,7 @@ impl<'l, 'a> Args<'l, 'a> {
         let name = self.command.parameters()[index - 1];
         format!(
             "{name} (argument {index} of `{}`)",
-            self.command.signature(self.syntax)
+            self.syntax.signature(self.command)
         )
     }
 
@@ -81,7 +81,7 @@ impl<'l, 'a> Args<'l, 'a> {
             at: self.position(first),
             expected: format!(
                 "{expected} for {names} (of `{}`)",
-                self.command.signature(self.syntax)
+                self.syntax.signature(self.command)
             ),
             found,
         }

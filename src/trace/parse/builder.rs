@@ -14,10 +14,10 @@ use std::sync::Arc;
 
 use glam::DVec3;
 
-use super::Syntax;
 use super::args::Args;
 use super::command::Command;
 use super::diagnostic::{ParseError, Position, WarningKind};
+use super::syntax::Syntax;
 use crate::trace::scene::{Light, Material, MaterialId, Scene, Sphere, Triangle};
 
 /// Most elements a `max_vertices` / `max_normals` line reserves room for up front, so a huge

@@ -1,7 +1,5 @@
 //! The commands both syntaxes share, with the handout's parameter names (used in every message).
 
-use super::Syntax;
-
 /// What a line asks for, independent of how the syntax spells it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Command {
@@ -102,11 +100,5 @@ impl Command {
             Command::CameraUp => ("camera_up", XYZ),
             Command::CameraFovHa => ("camera_fov_ha", &["ha"]),
         }
-    }
-
-    /// How the command reads in `syntax`, parameters included: `sphere: x y z r`.
-    pub fn signature(self, syntax: Syntax) -> String {
-        let colon = if syntax == Syntax::Colon { ":" } else { "" };
-        format!("{}{colon} {}", self.name(), self.parameters().join(" "))
     }
 }

@@ -59,15 +59,23 @@ pub struct Parsed {
 /// reported only if a command needs them.
 pub fn read_scene(path: impl AsRef<Path>, options: Options) -> Result<Parsed, ParseError> {
     let path = path.as_ref();
-    let bytes = std::fs::read(path).map_err(|source| ParseError::Read {
+    parse_bytes(&read_bytes(path)?, &path.display().to_string(), options)
+}
+
+/// The bytes of the scene file at `path`: what [`parse_bytes`] reads, and what a caller that
+/// also needs to identify the file (a part's fingerprint) keeps, so the file is read once.
+pub fn read_bytes(path: impl AsRef<Path>) -> Result<Vec<u8>, ParseError> {
+    let path = path.as_ref();
+    std::fs::read(path).map_err(|source| ParseError::Read {
         path: path.to_path_buf(),
         source,
-    })?;
-    parse_str(
-        &String::from_utf8_lossy(&bytes),
-        &path.display().to_string(),
-        options,
-    )
+    })
+}
+
+/// Read a scene from a file's `bytes` (not necessarily UTF-8); `name` is the file name the
+/// diagnostics give.
+pub fn parse_bytes(bytes: &[u8], name: &str, options: Options) -> Result<Parsed, ParseError> {
+    parse_str(&String::from_utf8_lossy(bytes), name, options)
 }
 
 /// Read a scene from `text`; `name` is the file name the diagnostics give.

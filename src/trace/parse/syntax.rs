@@ -95,6 +95,16 @@ impl Syntax {
         }
     }
 
+    /// How `command` reads in this syntax, parameters included: `sphere: x y z r`.
+    pub(crate) fn signature(self, command: Command) -> String {
+        let colon = if self == Syntax::Colon { ":" } else { "" };
+        format!(
+            "{}{colon} {}",
+            command.name(),
+            command.parameters().join(" ")
+        )
+    }
+
     /// The name of the syntax, for messages.
     pub fn name(self) -> &'static str {
         match self {

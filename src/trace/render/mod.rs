@@ -320,7 +320,7 @@ fn rgb32(c: Rgb) -> [f32; 3] {
 ///
 /// Compiled again for AVX-512 and AVX2 and chosen at run time, with the camera rays and the
 /// shading passes inlined, so their work over a packet's lanes is vectorised. No FMA, so every
-/// rounding is the portable code's (`render_tests.rs` compares with the recursion, which is
+/// rounding is the portable code's (`render/tests.rs` compares with the recursion, which is
 /// not dispatched).
 #[multiversion(targets(
     "x86_64+avx512f+avx512bw+avx512vl+avx512dq+avx2+bmi1+bmi2+lzcnt+popcnt",

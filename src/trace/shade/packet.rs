@@ -8,7 +8,7 @@
 //! light, each lit lane works out whether the light faces it and where its shadow ray starts,
 //! the light's shadow rays are cast as one packet with every lane in its place (a lane that
 //! casts none has limit −∞), and the unblocked lanes' Phong terms are worked out a row at a
-//! time and added (`integrator_lit.rs`). Toward a directional light every shadow ray has the
+//! time and added (`lit_lanes.rs`). Toward a directional light every shadow ray has the
 //! same direction, so the origins are offset lane-wise and the packet is prepared once
 //! ([`RayPacket::parallel`]). Mirror and refracted rays, which diverge, are traced one by one
 //! afterwards by the same [`Integrator::add_secondary`] as the recursion.
@@ -17,7 +17,7 @@
 //! then the lights' terms summed in light order, then mirror, then refraction), through the
 //! shared [`facing_light`] and [`shadow_segment`] or lane-wise twins of them and of
 //! `lit_term`, tested bit for bit against them, so a pixel's bits and every ray count are
-//! those of [`Integrator::primary`] (tested in `render_tests.rs`).
+//! those of [`Integrator::primary`] (tested in `render/tests.rs`).
 
 use glam::DVec3;
 
@@ -36,7 +36,7 @@ use crate::trace::stats::RayCounts;
 impl<R: Real> Integrator<'_, R> {
     /// [`Integrator::primary`] for the first `len` lanes of `rays` (coherent camera rays) at
     /// once, colour `l` into `out[l]`: the same colours and ray counts. Inlined into its
-    /// caller, which the renderer compiles for AVX-512 and AVX2 (`render.rs`), so the passes
+    /// caller, which the renderer compiles for AVX-512 and AVX2 (`render/mod.rs`), so the passes
     /// over the lanes are vectorised there.
     #[inline(always)]
     pub fn primary_packet(
