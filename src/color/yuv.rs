@@ -1,11 +1,11 @@
 //! Y'UV matrix pairs: the lecture's rounded coefficients, and the exact BT.601 and BT.709 pairs.
 //!
-//! The lecture (../shared/lecture/perspective-and-rays.txt) gives both directions to three
-//! decimals; rounded that way they are not inverses of each other, so RGB → YUV → RGB moves colours
-//! slightly. The BT.601 and BT.709 pairs here are built from their luma weights (Kr, Kb) and the
-//! lecture's chroma ranges (Umax = 0.436, Vmax = 0.615), with the inverse derived exactly, so
-//! their round trip is the identity up to floating-point rounding. [`round_trip_error`] measures
-//! each pair over every 8-bit colour.
+//! The lecture (its formulas: the README's `toolkit yuv-invert` section) gives both directions
+//! to three decimals; rounded that way they are not inverses of each other, so RGB → YUV → RGB
+//! moves colours slightly. The BT.601 and BT.709 pairs here are built from their luma weights
+//! (Kr, Kb) and the lecture's chroma ranges (Umax = 0.436, Vmax = 0.615), with the inverse
+//! derived exactly, so their round trip is the identity up to floating-point rounding.
+//! [`round_trip_error`] measures each pair over every 8-bit colour.
 
 use rayon::prelude::*;
 use serde::Serialize;

@@ -13,7 +13,7 @@
 //!   zero or non-finite vectors, up parallel to the view direction, a field of view outside
 //!   (0°, 180°), a non-positive focal length or size, and a zero image are errors.
 //! * [`Camera::course`]`(eye, dir, up, half_angle_deg, width, height)` is the course scene
-//!   format's camera exactly (`../shared/docs/scene-format.md` §4).
+//!   format's camera exactly (`docs/scene-format.md` §4 "Camera model").
 //! * Pixel coordinates are continuous: column `x`, row `y`, with `(i + 0.5, j + 0.5)` the centre
 //!   of column `i`, row `j`, and row 0 at the **top** of the image. Image-plane coordinates
 //!   `(u, v)` follow the lecture: u = l + (r − l)·x/nx, v grows upwards (v = t − (t − b)·y/ny).

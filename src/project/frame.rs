@@ -7,7 +7,7 @@
 //!
 //! * [`Handedness::Right`] (the lecture, Shirley & Marschner): `w = −f`, `u = normalize(up × w)`,
 //!   `v = w × u`; (u, v, w) is right-handed. Looking along +z with +y up, +x is on the *left*.
-//! * [`Handedness::Course`] (the course scene files, `../shared/docs/scene-format.md` §4):
+//! * [`Handedness::Course`] (the course scene files, `docs/scene-format.md` §4 "Camera model"):
 //!   `right = normalize(up × f)`, `v = f × right`, `u = right`, `w = −f`. Looking along +z with
 //!   +y up, +x is on the *right*; (u, v, w) is left-handed.
 

@@ -2,8 +2,8 @@
 //!
 //! 8-bit output quantises as the course's renderer does: clamp each channel to [0, 1], then
 //! floor(v·255), no gamma (verified on the reference renders: ambient 0.1 → 25, background
-//! 0.5 → 127; `../shared/docs/scene-format.md` §4). Float output (EXR, HDR) keeps the values
-//! unclamped.
+//! 0.5 → 127; `docs/scene-format.md` §6 "Output image"). Float output (EXR, HDR) keeps the
+//! values unclamped.
 
 pub mod merge;
 pub mod part;

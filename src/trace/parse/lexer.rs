@@ -1,6 +1,7 @@
 //! The tolerant line lexer: text → command lines of words, each word with its position.
 //!
-//! What the real course files contain, and how it is read (`../shared/docs/scene-format.md` §2):
+//! What the real course files contain, and how it is read (`docs/scene-format.md` §2 "Lines,
+//! comments and whitespace"):
 //! * line ends `\n`, `\r\n`, a lone `\r`, or any mix of them in one file (plant-h.txt mixes);
 //!   the last line needs no line end;
 //! * words separated by any run of spaces or tabs, with leading and trailing blanks ignored

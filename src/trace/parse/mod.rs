@@ -1,4 +1,4 @@
-//! Scene-file readers: the course format (`../shared/docs/scene-format.md`) in both its syntaxes,
+//! Scene-file readers: the course format (`docs/scene-format.md`) in both its syntaxes,
 //! into the syntax-free [`Scene`](crate::trace::scene::Scene).
 //!
 //! ```text

@@ -1,6 +1,7 @@
 //! The two syntaxes, their command words, and which one a file uses.
 //!
-//! * [`Syntax::Classic2017`]: `sphere 0 0 2 1`, the 2017 handout (`../shared/docs/course/`).
+//! * [`Syntax::Classic2017`]: `sphere 0 0 2 1`, the 2017 handout (`docs/scene-format.md` §1 "Two
+//!   syntaxes").
 //! * [`Syntax::Colon`]: `sphere: 0 0 2 1`, the 2021 course: the same commands with a colon on the
 //!   word, plus `camera_pos:`, `camera_fwd:` (pointing backward), `camera_up:`, `camera_fov_ha:`,
 //!   and the aliases `image_resolution:` (HW3 files) and `output_file:` (its README).

@@ -3,7 +3,7 @@
 //! Readers (`trace::parse`, later OBJ or other formats) build a [`Scene`]; the renderer reads only
 //! this. Values are kept exactly as the file gave them, in `f64` (directions unnormalised, angles in
 //! degrees), so nothing is lost before the renderer decides its own precision. Defaults are the
-//! handout's (`../shared/docs/course/SceneFile.txt`): [`Scene::default`] is the scene of an empty
+//! handout's (`docs/scene-format.md` §3 "Commands"): [`Scene::default`] is the scene of an empty
 //! file.
 //!
 //! Materials are a state in the file format; here every primitive names its material by index into

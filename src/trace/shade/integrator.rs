@@ -1,5 +1,5 @@
-//! The recursion of the course's shading model (`../shared/docs/scene-format.md` §5), guided by
-//! the [`Plan`]:
+//! The recursion of the course's shading model (`docs/scene-format.md` §5 "Shading model"), guided
+//! by the [`Plan`]:
 //!
 //! ```text
 //! color(ray, depth) = background                                   if no hit

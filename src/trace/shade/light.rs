@@ -1,7 +1,7 @@
 //! What each light delivers to a point: the direction toward it, how far it is (for the shadow
 //! ray), and its intensity there: directional lights `I`, point lights `I/d²`, spot lights
 //! `I/d² · clamp((cos θ − cos a2)/(cos a1 − cos a2), 0, 1)` (linear in the cosine, which matched
-//! the course's spot_sphere reference exactly; `../shared/docs/scene-format.md` §5).
+//! the course's spot_sphere reference exactly; `docs/scene-format.md` §5 "Shading model").
 //!
 //! Lights are prepared once per render ([`PreparedLight`]): directions normalised and cone
 //! cosines precomputed.
