@@ -89,7 +89,7 @@ impl From<PrecisionArg> for Precision {
 
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let start = Instant::now();
-    let (scene, fingerprint) = load(&args)?;
+    let (scene, bytes) = load(&args)?;
     let parse_time = start.elapsed();
     let sampling = Sampling::new(args.samples, args.seed)?;
     if args.explain {
@@ -145,7 +145,13 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let start = Instant::now();
     if let Some((region, _)) = part {
         let full = (scene.film.width, scene.film.height);
-        let placement = Placement::new(full, region, sampling, args.precision.into(), fingerprint);
+        let placement = Placement::new(
+            full,
+            region,
+            sampling,
+            args.precision.into(),
+            scene_fingerprint(bytes.as_deref()),
+        );
         part::write_part(&out, &rendered.film.to_rgb8(), &placement)?;
     } else {
         let img = rendered.film.to_image(format.holds_float());
@@ -175,11 +181,11 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// The scene file's scene (warnings on stderr) and the fingerprint of the bytes it was read from,
-/// or the demo.
-fn load(args: &Args) -> anyhow::Result<(Scene, String)> {
+/// The scene file's scene (warnings on stderr) and the bytes it was read from (a part file's
+/// fingerprint is taken from them), or the demo (no bytes).
+fn load(args: &Args) -> anyhow::Result<(Scene, Option<Vec<u8>>)> {
     let Some(path) = &args.scene else {
-        return Ok((demo::scene(), format!("demo-{}", env!("CARGO_PKG_VERSION"))));
+        return Ok((demo::scene(), None));
     };
     let bytes = parse::read_bytes(path)?;
     let parsed = parse::parse_bytes(
@@ -192,7 +198,15 @@ fn load(args: &Args) -> anyhow::Result<(Scene, String)> {
     for w in &parsed.warnings {
         eprintln!("toolkit: warning: {w}");
     }
-    Ok((parsed.scene, part::fingerprint(&bytes)))
+    Ok((parsed.scene, Some(bytes)))
+}
+
+/// What identifies the scene in a part file: the scene file's bytes, or the demo.
+fn scene_fingerprint(bytes: Option<&[u8]>) -> String {
+    match bytes {
+        Some(bytes) => part::fingerprint(bytes),
+        None => format!("demo-{}", env!("CARGO_PKG_VERSION")),
+    }
 }
 
 /// The rectangle of a `--tile` or `--crop` render and the name it adds to the default output

@@ -4,12 +4,13 @@
 //! ```text
 //! color(ray, depth) = background                                   if no hit
 //!                   = Ka·Ia
-//!                     + Σ_lights visible · I_L(p) · (Kd·max(0, N·L) + Ks·max(0, R·V)^ns)
+//!                     + Σ_lights visible, N·L > 0 · I_L(p) · (Kd·N·L + Ks·max(0, R·V)^ns)
 //!                     + Ks · color(mirror ray, depth+1)             if depth < max_depth
 //!                     + Kt · color(refracted ray, depth+1)          if depth < max_depth
 //! ```
 //!
-//! Phong (R = L mirrored about N), not Blinn; N faces the incoming ray (triangles are two-sided,
+//! A light behind the surface (N·L ≤ 0) adds nothing, its highlight included, and casts no
+//! shadow ray. Phong (R = L mirrored about N), not Blinn; N faces the incoming ray (triangles are two-sided,
 //! sphere insides are seen from inside); hard shadows from every primitive; Snell refraction with
 //! η = 1/ior entering and ior leaving (decided by the geometric normal), no Fresnel term, nothing
 //! added on total internal reflection. The primary ray is depth 0.
