@@ -22,6 +22,7 @@
 
 pub mod color;
 pub mod dither;
+pub mod gallery;
 pub mod io;
 pub mod metrics;
 pub mod pattern;

@@ -5,6 +5,7 @@ mod bench_trace;
 mod compare;
 mod convolve;
 mod dither;
+mod gallery;
 mod io;
 mod pattern;
 mod project;

@@ -8,6 +8,7 @@ mod convolve;
 mod dither;
 mod filters;
 mod fov;
+mod gallery;
 mod merge;
 mod palettes;
 mod pattern;
@@ -65,6 +66,8 @@ enum Command {
     Dither(dither::Args),
     /// List the built-in palettes with swatches; --plot draws them.
     Palettes(palettes::Args),
+    /// Regenerate the README's gallery pictures (samples/gallery) into a directory.
+    Gallery(gallery::Args),
 }
 
 /// Parse the command line and run the chosen subcommand.
@@ -95,5 +98,6 @@ pub fn run() -> anyhow::Result<ExitCode> {
         Command::Merge(args) => merge::run(args),
         Command::Dither(args) => dither::run(args),
         Command::Palettes(args) => palettes::run(args),
+        Command::Gallery(args) => gallery::run(args),
     }
 }
