@@ -168,7 +168,12 @@ pub fn entry(name: &str) -> Result<&'static Entry, GalleryError> {
 
 /// Make `entry`'s picture, on a pool of `threads` threads (`None`: rayon's global pool).
 pub fn render(entry: &Entry, threads: Option<usize>) -> Result<RgbImage, GalleryError> {
-    let make = || (entry.make)().map_err(|cause| GalleryError::Make { name: entry.name, cause });
+    let make = || {
+        (entry.make)().map_err(|cause| GalleryError::Make {
+            name: entry.name,
+            cause,
+        })
+    };
     match threads {
         None => make(),
         Some(threads) => rayon::ThreadPoolBuilder::new()

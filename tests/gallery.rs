@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use toolkit::gallery::ENTRIES;
 
-use crate::util::{Dir, stderr_of, toolkit};
+use crate::util::{Dir, open, stderr_of, toolkit};
 
 fn repo() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -77,6 +77,47 @@ fn the_demo_picture_is_the_file_toolkit_trace_writes() {
         .assert()
         .success();
     assert!(read(dir.path("demo.png")) == read(repo().join("samples/gallery/demo.png")));
+}
+
+/// Where `toolkit gallery` puts panel `k` of a row of `width`-pixel panels: 8 pixels apart, below
+/// a 26-pixel label strip.
+fn panel(img: &image::RgbImage, k: u32, width: u32, height: u32) -> image::RgbImage {
+    let x = 8 + k * (width + 8);
+    image::imageops::crop_imm(img, x, 26, width, height).to_image()
+}
+
+#[test]
+fn the_side_by_side_panels_are_what_the_commands_make() {
+    let dir = Dir::new();
+    let run = |args: &[&str]| toolkit(&dir).args(args).assert().success();
+    let committed = |name: &str| open(repo().join("samples/gallery").join(name)).to_rgb8();
+    run(&["pattern", "wheel", "wheel.png", "--size", "200x200"]);
+    let dither = committed("dither.png");
+    for (k, method) in ["floyd-steinberg", "bayer8", "blue-noise"]
+        .iter()
+        .enumerate()
+    {
+        run(&[
+            "dither",
+            "wheel.png",
+            "d.png",
+            "--palette",
+            "pico8",
+            "--method",
+            method,
+        ]);
+        let made = open(dir.path("d.png")).to_rgb8();
+        assert!(panel(&dither, k as u32, 200, 200) == made, "{method}");
+    }
+    run(&["pattern", "zoneplate", "zp.png", "--size", "1024x1024"]);
+    let zoneplate = committed("zoneplate.png");
+    for (k, filter) in [Some("nearest"), None].into_iter().enumerate() {
+        let mut args = vec!["resize", "zp.png", "r.png", "--size", "256x256"];
+        args.extend(filter.map(|f| ["--filter", f]).into_iter().flatten());
+        run(&args);
+        let made = open(dir.path("r.png")).to_rgb8();
+        assert!(panel(&zoneplate, k as u32, 256, 256) == made, "{filter:?}");
+    }
 }
 
 #[test]
