@@ -37,6 +37,7 @@
 
 pub mod color;
 pub mod dither;
+pub mod gallery;
 pub mod io;
 pub mod metrics;
 pub mod pattern;
