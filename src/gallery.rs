@@ -227,7 +227,7 @@ pub fn encode(img: &RgbImage) -> Result<Vec<u8>, Failure> {
 }
 
 fn demo() -> Result<RgbImage, Failure> {
-    trace_scene(&trace::demo::scene(), 1)
+    trace_scene(&trace::scene::demo::scene(), 1)
 }
 
 fn room() -> Result<RgbImage, Failure> {
@@ -244,7 +244,7 @@ fn trace_scene(scene: &trace::scene::Scene, samples: u32) -> Result<RgbImage, Fa
     let rendered = trace::render::render(
         scene,
         &trace::render::RenderOptions {
-            sampling: trace::sampling::Sampling::new(samples, 0)?,
+            sampling: trace::camera::sampling::Sampling::new(samples, 0)?,
             ..Default::default()
         },
     )?;
