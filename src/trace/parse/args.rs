@@ -65,6 +65,11 @@ impl<'l, 'a> Args<'l, 'a> {
         )
     }
 
+    /// The index of the next argument (for [`Args::reject`] after reading it).
+    pub fn next_index(&self) -> usize {
+        self.next
+    }
+
     /// An error at the words `first..self.next`: they are not `expected` (a description that the
     /// parameter names follow).
     pub fn reject(&self, first: usize, expected: &str) -> ParseError {

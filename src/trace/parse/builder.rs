@@ -18,7 +18,7 @@ use super::args::Args;
 use super::command::Command;
 use super::diagnostic::{ParseError, Position, WarningKind};
 use super::syntax::Syntax;
-use crate::trace::scene::{Light, Material, MaterialId, Scene, Sphere, Triangle};
+use crate::trace::scene::{Light, MAX_DEPTH_LIMIT, Material, MaterialId, Scene, Sphere, Triangle};
 
 /// Most elements a `max_vertices` / `max_normals` line reserves room for up front, so a huge
 /// promise in a small file costs nothing.
@@ -196,7 +196,18 @@ impl Builder {
                 });
             }
             Command::MaxDepth => {
-                scene.max_depth = args.whole(0, u32::MAX.into(), "a bounce count")? as u32;
+                let first = args.next_index();
+                let depth = args.whole(0, u64::MAX, "a bounce count")?;
+                if depth > u64::from(MAX_DEPTH_LIMIT) {
+                    return Err(args.reject(
+                        first,
+                        &format!(
+                            "a bounce count of at most {MAX_DEPTH_LIMIT} (each bounce is a ray per \
+                             pixel, doubling where a material both reflects and refracts)"
+                        ),
+                    ));
+                }
+                scene.max_depth = depth as u32;
             }
         }
         Ok(None)

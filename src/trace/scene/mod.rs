@@ -191,6 +191,14 @@ pub const DEFAULT_OUTPUT: &str = "raytraced.bmp";
 /// The handout's default `max_depth`.
 pub const DEFAULT_MAX_DEPTH: u32 = 5;
 
+/// The deepest `max_depth` a scene may ask for. Why a cap: each bounce is a level of the
+/// integrator's recursion (a few KB of stack each), a chain of mirrors costs a ray per pixel per
+/// bounce, and where a material both reflects and refracts the rays double per level, so a
+/// `max_depth 1000000` between two facing mirrors would run for hours and overflow the stack
+/// first. No course scene goes past 10; 64 bounces of a perfect mirror pair are 64 rays a pixel.
+pub const MAX_DEPTH_LIMIT: u32 = 64;
+const _: () = assert!(MAX_DEPTH_LIMIT == 64, "the messages say 64");
+
 /// A whole scene: camera, film, geometry, materials, lights and global settings.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scene {
@@ -217,7 +225,7 @@ pub struct Scene {
     /// The global ambient light Ia (default black).
     pub ambient: Rgb,
     /// Number of bounces: secondary rays are spawned while depth < max_depth, the primary ray
-    /// being depth 0 (default 5).
+    /// being depth 0 (default 5, at most [`MAX_DEPTH_LIMIT`]).
     pub max_depth: u32,
 }
 
@@ -314,6 +322,13 @@ impl Scene {
     /// Check what the renderer relies on: indices in range, finite numbers, positive radii, a
     /// non-empty film, non-zero directions.
     pub fn validate(&self) -> Result<(), SceneError> {
+        if self.max_depth > MAX_DEPTH_LIMIT {
+            return Err(SceneError::BadValue {
+                what: "max_depth".into(),
+                expected: "at most 64 bounces (MAX_DEPTH_LIMIT)",
+                value: f64::from(self.max_depth),
+            });
+        }
         let film = self.film;
         if film.width == 0 || film.height == 0 {
             return Err(SceneError::EmptyFilm {
