@@ -8,7 +8,7 @@ use std::process::ExitCode;
 use anyhow::Context;
 use clap::ValueEnum;
 use toolkit::dither::matrix::{Matrix, read_matrix};
-use toolkit::dither::palette::hex;
+use toolkit::dither::palettes::hex;
 use toolkit::dither::swatch::swatch;
 use toolkit::dither::{
     self, Colorspace, Distance, DitherOptions, IndexedFormat, IndexedImage, Method, Palette,

@@ -6,7 +6,7 @@ use std::process::ExitCode;
 
 use serde::Serialize;
 use toolkit::dither::builtin::{BUILTINS, Builtin};
-use toolkit::dither::palette::hex;
+use toolkit::dither::palettes::hex;
 use toolkit::dither::swatch::{COLUMNS, LABELLED_COLUMNS, labelled_sheet};
 use toolkit::dither::{DitherError, Palette};
 

@@ -2,7 +2,7 @@
 //! cube and the fantasy consoles. Hex lists are from each system's usual published values (C64:
 //! Pepto's measured PAL colours; Game Boy: the DMG greens; PICO-8 and Sweetie 16: their authors').
 
-use super::palette::Palette;
+use super::palettes::Palette;
 
 /// A built-in palette: its name, a one-line description and how to make its colours.
 #[derive(Debug, Clone, Copy)]

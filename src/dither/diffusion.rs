@@ -521,7 +521,7 @@ mod tests {
 
     use super::*;
     use crate::dither::matrix::{Matrix, parse_matrix};
-    use crate::dither::palette::Palette;
+    use crate::dither::palettes::Palette;
     use crate::dither::space::{Colorspace, Space};
 
     /// Every classic kernel with its name, then the custom kernel `text`, named `name`.

@@ -2,8 +2,8 @@
 //! resolution, with error diffusion, ordered and noise dithering.
 //!
 //! The data path: the image is loaded into the working space ([`space`]: linear light by
-//! default), the palette is given ([`palette`], [`builtin`]) or generated from the image
-//! ([`quantize`]), a [`NearestSearch`] grid is built for it ([`nearest`]), and one method
+//! default), the palette is given ([`palettes`], [`builtin`]) or generated from the image
+//! ([`generate`]), a [`NearestSearch`] grid is built for it ([`nearest`]), and one method
 //! chooses an index per pixel: [`diffusion`] kernels, [`ordered`] threshold maps (Bayer,
 //! [`bluenoise`], halftones, `--matrix` files in the [`matrix`] format), random or plain
 //! threshold, or [`riemersma`]'s Hilbert curve. The result is an [`IndexedImage`] ([`indexed`]),
@@ -17,14 +17,14 @@ pub mod bluenoise;
 pub mod builtin;
 pub mod diffusion;
 pub mod error;
+pub mod generate;
 pub mod indexed;
 pub mod matrix;
 pub mod matrix_json;
 pub mod nearest;
 pub mod oklab;
 pub mod ordered;
-pub mod palette;
-pub mod quantize;
+pub mod palettes;
 pub mod riemersma;
 pub mod space;
 pub mod swatch;
@@ -34,11 +34,11 @@ use rayon::prelude::*;
 
 pub use diffusion::{ErrorDiffusion, Kernel};
 pub use error::DitherError;
+pub use generate::Quantizer;
 pub use indexed::{IndexedFormat, IndexedImage};
 pub use nearest::NearestSearch;
 pub use ordered::ThresholdMap;
-pub use palette::Palette;
-pub use quantize::Quantizer;
+pub use palettes::Palette;
 pub use space::{Colorspace, Distance, Space, Working};
 
 use ordered::Thresholds;
@@ -179,7 +179,7 @@ pub fn dither(
             }
             // The transparent entry counts as one of the colours.
             let opaque_colors = colors - usize::from(work.opaque.is_some());
-            quantize::generate(img, work.opaque.as_deref(), opaque_colors, quantizer)?
+            generate::generate(img, work.opaque.as_deref(), opaque_colors, quantizer)?
         }
     };
     let indexed = dither_working(&work, &palette, opts);

@@ -36,7 +36,7 @@ use std::collections::HashMap;
 
 use rayon::prelude::*;
 
-use super::palette::Palette;
+use super::palettes::Palette;
 use super::space::{Colorspace, Distance, Space};
 
 /// Cells per axis of the grid for palettes of up to 256 colours: fine enough that most queries
@@ -213,7 +213,7 @@ fn dist2(a: [f32; 3], b: [f32; 3]) -> f32 {
 }
 
 impl NearestSearch {
-    /// Build the grid for `palette` (at most [`super::palette::MAX_COLORS`] colours).
+    /// Build the grid for `palette` (at most [`super::palettes::MAX_COLORS`] colours).
     pub fn new(palette: &Palette, space: Space) -> NearestSearch {
         let colors: Vec<[f32; 3]> = palette
             .colors()

@@ -179,7 +179,7 @@ mod tests {
     use rand::Rng;
 
     use super::*;
-    use crate::dither::palette::Palette;
+    use crate::dither::palettes::Palette;
 
     #[test]
     fn the_lanes_choose_as_the_scalar_functions() {

@@ -3,7 +3,7 @@
 
 use image::{Rgb, RgbImage};
 
-use super::palette::{Palette, hex};
+use super::palettes::{Palette, hex};
 use crate::plot::Canvas;
 
 /// Side of one swatch in pixels.

@@ -10,7 +10,7 @@
 //!   kernel taps at any point ([`RawTaps`]) and the exact normalisation ([`unit_sum`]) are public
 //!   for samplers that are not axis-aligned.
 //! * [`resize`] (`resize.rs`; the passes in `pass.rs`, their order, tasks and streaming in
-//!   `pipeline.rs` and `ring.rs`, the sample conversions in `transfer.rs` and `quantize.rs`):
+//!   `pipeline.rs` and `ring.rs`, the sample conversions in `transfer.rs` and `rounding.rs`):
 //!   separable two-pass resizing in linear light with premultiplied alpha.
 //! * [`target`] (`size.rs`): the output size from a width, a height, a box with a [`Fit`], or a
 //!   scale.
@@ -28,10 +28,10 @@ mod layout;
 mod pass;
 mod pipeline;
 mod plot;
-mod quantize;
 mod resize;
 mod ring;
 mod rotate;
+mod rounding;
 mod size;
 mod transfer;
 mod weights;

@@ -12,7 +12,7 @@
 //!
 //! **Filtering.** The output pixel centre is mapped back into the source and the chosen
 //! [`Filter`] is evaluated there as a 2-D footprint in the *source* axes, `w(dx)·w(dy)` over
-//! the pixels within its support, normalised per pixel (`footprint.rs`), in linear light with
+//! the pixels within its support, normalised per pixel (`footprint_f32.rs`), in linear light with
 //! premultiplied alpha like `resize` (`transfer.rs`). Outside the source is transparent black:
 //! the weight that falls there becomes transparency, which is then composited over the
 //! [`Background`], so the rotated edges are antialiased against it.
@@ -30,10 +30,10 @@
 //! rounded down when the sizes differ by an odd number.
 
 mod canvas;
-mod fixed;
-mod footprint;
+mod footprint_f32;
 mod plan;
 mod warp;
+mod warp_fixed;
 
 use std::borrow::Cow;
 use std::fmt;
@@ -187,7 +187,7 @@ pub enum RotateError {
     #[error(
         "filter {filter} reaches {support} pixels: rotate takes filters that reach at most {} \
          (every named one, gaussian up to sigma 1); blur with convolve first",
-        footprint::MAX_TAPS / 2
+        footprint_f32::MAX_TAPS / 2
     )]
     Filter {
         /// The filter asked for.
@@ -268,7 +268,7 @@ pub fn rotate(img: &DynamicImage, opts: &RotateOptions) -> Result<DynamicImage, 
     }
     let size = (width as u32, height as u32);
     let filter = opts.filter.unwrap_or(DEFAULT_ROTATE_FILTER);
-    if footprint::taps_per_axis(filter) > footprint::MAX_TAPS {
+    if footprint_f32::taps_per_axis(filter) > footprint_f32::MAX_TAPS {
         return Err(RotateError::Filter {
             filter,
             support: filter.support(),
@@ -288,7 +288,9 @@ pub fn rotate(img: &DynamicImage, opts: &RotateOptions) -> Result<DynamicImage, 
         None => {
             let plan = plan::Plan::new(&img, reduced, size);
             let fixed = match opts.precision {
-                Precision::Fixed => fixed::warp(&img, &plan, filter, background, opts.colorspace),
+                Precision::Fixed => {
+                    warp_fixed::warp(&img, &plan, filter, background, opts.colorspace)
+                }
                 Precision::Float => None,
             };
             fixed.unwrap_or_else(|| warp::warp(&img, &plan, filter, background, opts.colorspace))

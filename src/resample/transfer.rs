@@ -1,6 +1,6 @@
 //! How stored samples become the f32 values the filter works on, and back: sRGB decoding to
 //! linear light (or not, for `Colorspace::Srgb`), premultiplied alpha, and exact rounding to 8
-//! or 16 bits ([`super::quantize`]).
+//! or 16 bits ([`super::rounding`]).
 //!
 //! Decoding is a table per depth (256 or 65536 entries) built from `palette` through
 //! [`crate::color::srgb`]; encoding is the exact quantiser built from the same curve, so every 8-
@@ -14,7 +14,7 @@ use std::sync::OnceLock;
 
 use multiversion::multiversion;
 
-use super::quantize::{Quantizer, Quantizer8, Quantizer16, round_unit};
+use super::rounding::{Quantizer, Quantizer8, Quantizer16, round_unit};
 use crate::color::srgb;
 
 /// Which values the filter averages.

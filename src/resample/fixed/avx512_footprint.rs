@@ -1,7 +1,7 @@
-//! [`super::footprint`]'s loop with AVX-512 intrinsics, following [`super::avx512`]'s rules:
+//! [`super::footprint_i16`]'s loop with AVX-512 intrinsics, following [`super::avx512`]'s rules:
 //! the wrapper runs the `#[target_feature]` body only after the features were seen
 //! ([`super::kernel::vectorised`]) and asserts every bound the loads rely on first;
-//! [`super::footprint`]'s tests compare it with the portable reference bit for bit.
+//! [`super::footprint_i16`]'s tests compare it with the portable reference bit for bit.
 //!
 //! Per footprint and pair of rows: eight pixels of each row are loaded, interleaved sample by
 //! sample (`vpunpcklwd`/`vpunpckhwd`: the even and the odd pixels), and one `vpdpwssd` each
@@ -17,11 +17,11 @@ use std::arch::x86_64::*;
 
 #[cfg(target_arch = "x86_64")]
 use super::avx512::sum_quarters;
-use super::footprint::{LANES, OUTSIDE, Pixels, Spot, Weights, fits};
+use super::footprint_i16::{LANES, OUTSIDE, Pixels, Spot, Weights, fits};
 #[cfg(target_arch = "x86_64")]
 use super::table::SHIFT;
 
-/// [`super::footprint::footprints`]; only called when [`super::kernel::vectorised`].
+/// [`super::footprint_i16::footprints`]; only called when [`super::kernel::vectorised`].
 pub(super) fn footprints<const N: usize>(
     patch: Pixels<'_>,
     table: &[Weights],

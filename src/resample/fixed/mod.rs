@@ -18,7 +18,7 @@
 
 mod avx512;
 mod avx512_footprint;
-pub(crate) mod footprint;
+pub(crate) mod footprint_i16;
 mod kernel;
 mod table;
 

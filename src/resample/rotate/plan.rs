@@ -11,7 +11,7 @@ use std::ops::Range;
 
 use image::DynamicImage;
 
-use super::footprint::Fixed;
+use super::footprint_f32::Fixed;
 
 /// The inverse mapping from output pixels to source points in index space (source pixel `i`'s
 /// centre at `i`).
@@ -141,7 +141,7 @@ impl Plan {
 }
 
 /// The source points of consecutive pixels of an output row, in fixed point: one addition per
-/// axis and pixel (see `footprint.rs` on why not floats).
+/// axis and pixel (see `footprint_f32.rs` on why not floats).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Walk {
     x: Fixed,

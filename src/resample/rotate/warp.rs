@@ -35,7 +35,7 @@ use super::super::filter::Filter;
 use super::super::transfer::{Codec, Colorspace, FloatCodec, IntCodec};
 use super::Background;
 use super::canvas::{FromByte, background_samples};
-use super::footprint::{PhaseTable, clipped, inside, mul_add, taps_per_axis};
+use super::footprint_f32::{PhaseTable, clipped, inside, mul_add, taps_per_axis};
 use super::plan::Plan;
 
 /// Output rows per parallel task, sampled together block by block.
@@ -46,7 +46,7 @@ pub(super) const BAND: usize = 64;
 /// source at 30°, 2.6 for 32×32 blocks) but leave the cache.
 pub(super) const BLOCK: usize = 64;
 
-/// Rotate `img` along `plan` with `filter` (at most [`super::footprint::MAX_TAPS`] taps), over
+/// Rotate `img` along `plan` with `filter` (at most [`super::footprint_f32::MAX_TAPS`] taps), over
 /// `background`. The output has the input's layout, plus alpha if the background is not opaque.
 pub(crate) fn warp(
     img: &DynamicImage,

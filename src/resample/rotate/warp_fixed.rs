@@ -1,6 +1,6 @@
 //! `rotate`'s fixed-point path for 8-bit grey and RGB images onto an opaque background (the
 //! photo default, [`Precision::Fixed`](super::super::Precision)): the same footprint as
-//! `warp.rs`, with `i16` samples and weights and `i32` sums ([`footprint`]).
+//! `warp.rs`, with `i16` samples and weights and `i32` sums ([`footprint_i16`]).
 //!
 //! Why a second path: the f32 one spends most of its time in conversions — decoding each patch
 //! to four floats a pixel and encoding each output through a float curve — and its footprint
@@ -26,11 +26,11 @@ use image::{DynamicImage, ImageBuffer, Luma, Pixel, Rgb};
 use rayon::prelude::*;
 
 use super::super::filter::Filter;
-use super::super::fixed::footprint::{self, LANES, MAX_TAPS, Pixels, READS, Spot, Weights};
+use super::super::fixed::footprint_i16::{self, LANES, MAX_TAPS, Pixels, READS, Spot, Weights};
 use super::super::fixed::{Codec8, ONE, decode, quantize};
 use super::super::transfer::Colorspace;
 use super::Background;
-use super::footprint::{PHASES, PhaseTable, taps_per_axis};
+use super::footprint_f32::{PHASES, PhaseTable, taps_per_axis};
 use super::plan::Plan;
 use super::warp::{BAND, BLOCK};
 
@@ -176,7 +176,7 @@ impl<const C: usize> Job<'_, C> {
     fn prefetch(&self, (xs, ys): (Range<usize>, Range<usize>)) {
         for y in ys {
             let row = y * self.src.0;
-            footprint::prefetch(&self.samples[(row + xs.start) * C..(row + xs.end) * C]);
+            footprint_i16::prefetch(&self.samples[(row + xs.start) * C..(row + xs.end) * C]);
         }
     }
 
@@ -205,7 +205,7 @@ impl<const C: usize> Job<'_, C> {
             }
         }));
         sums.resize(spots.len(), [0; LANES]);
-        footprint::footprints::<N>(patch.pixels(), table, spots, self.background, sums);
+        footprint_i16::footprints::<N>(patch.pixels(), table, spots, self.background, sums);
         let codec = self.codec;
         for (s, px) in sums
             .iter()

@@ -1,4 +1,4 @@
-//! Palette generation (`--colors N`): median cut in Oklab, then k-means refinement, both on a
+//! Palette generation from an image (`--colors N`): median cut in Oklab, then k-means refinement, both on a
 //! histogram of the image, so the cost after one pass over the pixels does not depend on the
 //! image size.
 //!
@@ -26,7 +26,7 @@ use palette::{LinSrgb, Oklab};
 use rayon::prelude::*;
 
 use super::error::DitherError;
-use super::palette::Palette;
+use super::palettes::Palette;
 use crate::color::srgb;
 
 /// How `--colors N` chooses the palette.

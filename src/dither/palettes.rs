@@ -4,6 +4,9 @@
 //!
 //! Writing a palette back out (`.gpl`, hex text) lives here too, so what `--palette-out` writes
 //! is exactly what `--palette` reads.
+//!
+//! Named `palettes`, not `palette`, so that inside `dither` the name never shadows the `palette`
+//! colour crate.
 
 use std::collections::HashSet;
 use std::path::Path;
