@@ -7,7 +7,7 @@
 use std::io::Write;
 use std::path::Path;
 
-use super::ImageIoError;
+use super::error::ImageIoError;
 
 /// Write `bytes` to `path` atomically (temporary file in the same directory, then rename).
 ///

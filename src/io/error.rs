@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use super::Location;
+use super::location::Location;
 
 /// Why an image could not be read or written.
 #[derive(Debug, thiserror::Error)]

@@ -4,7 +4,8 @@ use std::io::{Cursor, Read};
 
 use image::{DynamicImage, ImageFormat, ImageReader, Limits};
 
-use super::{ImageIoError, Location};
+use super::error::ImageIoError;
+use super::location::Location;
 
 /// The default decode limit: 2^28 pixels (16384 x 16384), about 4 GiB as RGBA float.
 pub const DEFAULT_MAX_PIXELS: u64 = 1 << 28;

@@ -11,7 +11,10 @@ use image::codecs::jpeg::JpegEncoder;
 use image::codecs::pnm::{PnmEncoder, PnmSubtype, SampleEncoding};
 use image::{ColorType, DynamicImage, ImageEncoder, ImageFormat};
 
-use super::{ImageIoError, Location, OutputFormat, write_atomically};
+use super::atomic::write_atomically;
+use super::error::ImageIoError;
+use super::format::OutputFormat;
+use super::location::Location;
 use crate::color::srgb;
 
 /// JPEG quality (1..=100): high enough that the artefacts do not dominate a comparison.
@@ -261,7 +264,7 @@ fn to_float(img: &DynamicImage, alpha: bool) -> DynamicImage {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::io::{ReadOptions, read_image_from_bytes};
+    use crate::io::read::{ReadOptions, read_image_from_bytes};
 
     const ALL: [OutputFormat; 13] = [
         OutputFormat::Png,

@@ -13,7 +13,7 @@
 
 use rayon::prelude::*;
 
-use super::MetricsError;
+use super::error::MetricsError;
 
 /// A normalised, symmetric 1-D Gaussian kernel.
 #[derive(Debug, Clone, PartialEq)]
@@ -26,7 +26,7 @@ pub struct Kernel {
 impl Kernel {
     /// The widest blur accepted, in pixels: wider is no viewing distance any more, and its kernel
     /// would cost time and memory for nothing.
-    pub const MAX_SIGMA: f64 = 100.0;
+    pub const MAX_SIGMA: f64 = super::error::MAX_SIGMA;
 
     /// The Gaussian of standard deviation `sigma` pixels, cut at radius `ceil(3 sigma)` and
     /// normalised to sum 1. Sigma 0 is the identity (one weight, 1).

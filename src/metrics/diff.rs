@@ -7,7 +7,7 @@
 use image::DynamicImage;
 use rayon::prelude::*;
 
-use super::MetricsError;
+use super::error::MetricsError;
 use super::samples::{Rgba, Samples, common_size};
 
 /// What one pass over both images' samples measures.

@@ -31,6 +31,7 @@
 
 pub mod blur;
 mod diff;
+mod error;
 mod perceptual;
 mod samples;
 mod ssim;
@@ -39,39 +40,9 @@ use image::DynamicImage;
 use serde::{Serialize, Serializer};
 
 pub use diff::{max_abs_diff, psnr, psnr_from_rmse, rmse};
+pub use error::MetricsError;
 pub use perceptual::{DeltaE, delta_e, delta_e_map, percentile, perceptual};
 pub use ssim::{SSIM_SIGMA, ssim};
-
-/// Why two images could not be compared.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[non_exhaustive]
-pub enum MetricsError {
-    /// The images have different sizes.
-    #[error(
-        "images differ in size: A is {}x{}, B is {}x{}: expected equal sizes (resize first)",
-        a.0, a.1, b.0, b.1
-    )]
-    SizeMismatch {
-        /// Width and height of the first image.
-        a: (u32, u32),
-        /// Width and height of the second image.
-        b: (u32, u32),
-    },
-    /// The images have no pixels.
-    #[error("images are {width}x{height}: expected at least 1x1 pixels")]
-    Empty {
-        /// Width in pixels.
-        width: u32,
-        /// Height in pixels.
-        height: u32,
-    },
-    /// The blur's standard deviation is out of range.
-    #[error("blur sigma is {sigma}: expected a number of pixels from 0 to {max}", max = blur::Kernel::MAX_SIGMA)]
-    InvalidSigma {
-        /// The sigma given.
-        sigma: f64,
-    },
-}
 
 /// How to compare.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]

@@ -23,8 +23,8 @@ use palette::{LinSrgb, Oklab};
 use rayon::prelude::*;
 use serde::Serialize;
 
-use super::MetricsError;
 use super::blur::{Edge, Kernel, blur_rows};
+use super::error::MetricsError;
 use super::samples::{Rgba, Samples, common_size};
 
 /// The perceptual difference of two images.

@@ -10,7 +10,7 @@ use image::DynamicImage;
 
 use crate::color::srgb;
 
-use super::MetricsError;
+use super::error::MetricsError;
 
 /// One pixel: red, green, blue, alpha.
 pub(crate) type Rgba = [f64; 4];

@@ -13,8 +13,8 @@
 use image::DynamicImage;
 use rayon::prelude::*;
 
-use super::MetricsError;
 use super::blur::{Edge, Kernel, blur_rows};
+use super::error::MetricsError;
 use super::samples::{Rgba, Samples, common_size};
 
 /// The Gaussian window's standard deviation in pixels.

@@ -5,7 +5,7 @@
 
 use glam::DVec3;
 
-use super::CameraError;
+use super::error::CameraError;
 use super::window::finite_param;
 
 /// A view direction given by azimuth and elevation of the viewer, seen from the target.
@@ -78,8 +78,10 @@ impl Axonometric {
 mod tests {
     use glam::DVec2;
 
-    use super::super::{Axis, Camera, CameraSpec, Extent, Handedness, Projection, View};
     use super::*;
+    use crate::project::camera::{Camera, CameraSpec, Projection, View};
+    use crate::project::frame::Handedness;
+    use crate::project::window::{Axis, Extent};
 
     #[test]
     fn isometric_foreshortens_all_axes_alike() {

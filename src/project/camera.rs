@@ -31,7 +31,7 @@
 
 use glam::{DMat3, DMat4, DVec2, DVec3, DVec4};
 
-use super::CameraError;
+use super::error::CameraError;
 use super::frame::{self, Frame, Handedness, finite, show};
 use super::window::{
     Axis, Extent, FieldOfView, Window, finite_param, full_deg_from_tan_half, positive,

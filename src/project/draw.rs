@@ -11,9 +11,9 @@
 use glam::{DVec2, DVec3};
 use image::{Rgb, RgbImage};
 
-use super::CameraError;
 use super::axonometric::Axonometric;
 use super::camera::{Camera, CameraSpec, Projection, View};
+use super::error::CameraError;
 use super::frame::Handedness;
 use super::window::{Axis, Extent, FieldOfView};
 use super::wire::Wireframe;

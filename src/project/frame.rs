@@ -13,7 +13,7 @@
 
 use glam::DVec3;
 
-use super::CameraError;
+use super::error::CameraError;
 
 /// Which way the image's right-hand axis points relative to the forward direction and up hint.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]

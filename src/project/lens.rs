@@ -8,7 +8,7 @@
 
 use glam::DVec2;
 
-use super::CameraError;
+use super::error::CameraError;
 use super::units::parse_length_mm;
 use super::window::{Axis, full_deg_from_tan_half, tan_half_deg};
 

@@ -6,7 +6,7 @@
 
 use glam::DVec2;
 
-use super::CameraError;
+use super::error::CameraError;
 
 /// Which extent of the image a size or an angle measures.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]

@@ -6,7 +6,7 @@ use multiversion::multiversion;
 use rayon::prelude::*;
 
 use super::pixel::{self, Flags};
-use super::{ClampMode, ClampStats, InvertError, InvertOptions, Plan, Quantize, UNIT};
+use super::plan::{ClampMode, ClampStats, InvertError, InvertOptions, Plan, Quantize, UNIT};
 
 /// Pixels per parallel work item: big enough to amortise scheduling, small enough to balance.
 const BAND_PIXELS: usize = 1 << 16;
@@ -359,8 +359,8 @@ fn grey_levels<T: Sample, const N: usize>(
 
 #[cfg(test)]
 mod tests {
+    use super::super::plan::LumaMode;
     use super::*;
-    use crate::color::invert::LumaMode;
     use crate::color::yuv::Matrix;
     use rand::{Rng, SeedableRng};
 

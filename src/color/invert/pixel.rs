@@ -1,7 +1,7 @@
 //! One pixel at a time: the reference arithmetic of each path. The fused row kernels in
 //! `kernel.rs` must agree with these exactly (tested over every grey and a million random colours).
 
-use super::{ClampMode, LumaMode, Plan, UNIT};
+use super::plan::{ClampMode, LumaMode, Plan, UNIT};
 
 /// Bit flags of one pixel: bits 0–2 set when R, G, B were below 0, bits 3–5 when above 1.
 pub(crate) type Flags = u8;
