@@ -23,6 +23,7 @@
 mod boxsum;
 mod direct;
 mod kernel_text;
+mod plane;
 
 use image::{DynamicImage, ImageBuffer, Pixel};
 use rayon::prelude::*;
@@ -30,10 +31,10 @@ use rayon::prelude::*;
 use super::edge::Edge;
 use super::filter::{Filter, Sigma};
 use super::layout::with_alpha;
-use super::pass::Rows;
 use super::pipeline::{self, Order, Passes};
 use super::transfer::{Codec, Colorspace, FloatCodec, IntCodec};
 use super::weights::AxisWeights;
+use plane::Plane;
 
 pub use kernel_text::{Kernel, KernelError};
 
@@ -180,27 +181,6 @@ pub fn convolve(img: &DynamicImage, opts: &ConvolveOptions) -> DynamicImage {
         I::ImageRgba32F(b) => I::ImageRgba32F(run::<_, _, _, 4, 8>(b, &cf, opts)),
         // A layout added to `image` later: filter it as float RGBA.
         other => I::ImageRgba32F(run::<_, _, _, 4, 8>(&other.to_rgba32f(), &cf, opts)),
-    }
-}
-
-/// A whole image decoded into premultiplied working pixels, row by row.
-#[derive(Debug, Clone, PartialEq)]
-pub(crate) struct Plane<const C: usize> {
-    pub(crate) width: usize,
-    pub(crate) height: usize,
-    pub(crate) pixels: Vec<[f32; C]>,
-}
-
-impl<const C: usize> Plane<C> {
-    /// Row `y`.
-    pub(crate) fn row(&self, y: usize) -> &[[f32; C]] {
-        &self.pixels[y * self.width..(y + 1) * self.width]
-    }
-}
-
-impl<const C: usize> Rows<C> for Plane<C> {
-    fn load(&self, y: usize, xs: std::ops::Range<usize>, out: &mut [[f32; C]]) {
-        out.copy_from_slice(&self.row(y)[xs]);
     }
 }
 

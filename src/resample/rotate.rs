@@ -30,20 +30,21 @@
 //! rounded down when the sizes differ by an odd number.
 
 mod canvas;
+mod error;
 mod footprint_f32;
 mod plan;
 mod warp;
 mod warp_fixed;
 
 use std::borrow::Cow;
-use std::fmt;
-use std::str::FromStr;
 
 use image::DynamicImage;
 
 use super::filter::Filter;
 use super::resize::Precision;
 use super::transfer::Colorspace;
+pub use canvas::Background;
+pub use error::RotateError;
 
 /// The filter used when none is chosen (see the module docs).
 pub const DEFAULT_ROTATE_FILTER: Filter = Filter::CatmullRom;
@@ -56,76 +57,6 @@ pub enum Canvas {
     Expand,
     /// Keep the source size: the corners are cut, the uncovered corners get the background.
     Crop,
-}
-
-/// What the output shows where the source does not cover it.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Background {
-    /// Transparent black: an image without alpha gains an alpha channel.
-    Transparent,
-    /// An sRGB colour with alpha, 8 bits per channel as in `#rrggbbaa`.
-    Color([u8; 4]),
-}
-
-impl Background {
-    /// The background for an image that has (or has not) an alpha channel when none is chosen:
-    /// transparent for images with alpha, opaque black otherwise, so an RGB photo stays RGB (and
-    /// can go to JPEG) with its new edges antialiased against black, as Pillow does.
-    pub fn default_for(has_alpha: bool) -> Background {
-        if has_alpha {
-            Background::Transparent
-        } else {
-            Background::Color([0, 0, 0, 255])
-        }
-    }
-
-    /// `transparent`, or a colour `#rrggbb` / `#rrggbbaa` (the `#` optional).
-    pub fn parse(text: &str) -> Result<Background, RotateError> {
-        if text == "transparent" {
-            return Ok(Background::Transparent);
-        }
-        let hex = text.strip_prefix('#').unwrap_or(text);
-        let bad = || RotateError::Background {
-            text: text.to_string(),
-        };
-        if !(hex.len() == 6 || hex.len() == 8) || !hex.bytes().all(|b| b.is_ascii_hexdigit()) {
-            return Err(bad());
-        }
-        let byte = |i: usize| u8::from_str_radix(&hex[2 * i..2 * i + 2], 16).map_err(|_| bad());
-        let alpha = if hex.len() == 8 { byte(3)? } else { 255 };
-        Ok(Background::Color([byte(0)?, byte(1)?, byte(2)?, alpha]))
-    }
-
-    /// The colour as sRGB-encoded RGBA bytes (transparent is all zeros).
-    pub fn rgba(self) -> [u8; 4] {
-        match self {
-            Background::Transparent => [0; 4],
-            Background::Color(rgba) => rgba,
-        }
-    }
-
-    /// Whether the background is fully opaque, so the output needs no alpha channel for it.
-    pub fn is_opaque(self) -> bool {
-        self.rgba()[3] == 255
-    }
-}
-
-impl FromStr for Background {
-    type Err = RotateError;
-
-    fn from_str(s: &str) -> Result<Background, RotateError> {
-        Background::parse(s)
-    }
-}
-
-impl fmt::Display for Background {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Background::Transparent => f.write_str("transparent"),
-            Background::Color([r, g, b, 255]) => write!(f, "#{r:02x}{g:02x}{b:02x}"),
-            Background::Color([r, g, b, a]) => write!(f, "#{r:02x}{g:02x}{b:02x}{a:02x}"),
-        }
-    }
 }
 
 /// How to rotate.
@@ -163,51 +94,6 @@ impl RotateOptions {
             max_pixels: crate::io::DEFAULT_MAX_PIXELS,
         }
     }
-}
-
-/// Why an image cannot be rotated as asked.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum RotateError {
-    /// An angle that is infinite or NaN.
-    #[error("angle {degrees}: expected a finite number of degrees")]
-    Angle {
-        /// What was given.
-        degrees: f64,
-    },
-    /// A background that is neither `transparent` nor a hex colour.
-    #[error(
-        "invalid background '{text}': expected 'transparent' or a colour #rrggbb or #rrggbbaa, \
-         like #ffffff"
-    )]
-    Background {
-        /// What was given.
-        text: String,
-    },
-    /// A filter wider than the footprint takes.
-    #[error(
-        "filter {filter} reaches {support} pixels: rotate takes filters that reach at most {} \
-         (every named one, gaussian up to sigma 1); blur with convolve first",
-        footprint_f32::MAX_TAPS / 2
-    )]
-    Filter {
-        /// The filter asked for.
-        filter: Filter,
-        /// Its support radius in pixels.
-        support: f64,
-    },
-    /// An output over the pixel budget.
-    #[error(
-        "rotated image would be {width}x{height} pixels, over the limit of {max_pixels} \
-         (raise it with --max-pixels, or keep the size with --crop)"
-    )]
-    TooLarge {
-        /// Output width.
-        width: u64,
-        /// Output height.
-        height: u64,
-        /// The budget.
-        max_pixels: u64,
-    },
 }
 
 /// The angle reduced to `[0, 360)` exactly, and its number of quarter turns if it is a
@@ -301,6 +187,7 @@ pub fn rotate(img: &DynamicImage, opts: &RotateOptions) -> Result<DynamicImage, 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::pattern::photo_like;
 
     #[test]
     fn angles_reduce_exactly_and_quarter_turns_are_detected_exactly() {
@@ -402,6 +289,58 @@ mod tests {
             rotate(&img, &opts).unwrap_err().to_string(),
             "rotated image would be 708x709 pixels, over the limit of 65536 (raise it with \
              --max-pixels, or keep the size with --crop)"
+        );
+    }
+
+    #[test]
+    fn a_photo_stays_within_a_level_of_f32() {
+        let rgb = DynamicImage::ImageRgb8(photo_like(160));
+        let grey = DynamicImage::ImageLuma8(rgb.to_luma8());
+        let (mut samples, mut differ, mut worst) = (0usize, 0usize, 0u8);
+        for img in [&rgb, &grey] {
+            for colorspace in [Colorspace::Linear, Colorspace::Srgb] {
+                for filter in [
+                    Filter::Lanczos3,
+                    Filter::CatmullRom,
+                    Filter::Triangle,
+                    Filter::Lanczos4,
+                ] {
+                    for (degrees, canvas, background) in [
+                        (30.0, Canvas::Expand, Background::Color([0, 0, 0, 255])),
+                        (7.5, Canvas::Crop, Background::Color([255, 255, 255, 255])),
+                        (
+                            -100.3,
+                            Canvas::Expand,
+                            Background::Color([200, 200, 200, 255]),
+                        ),
+                    ] {
+                        let at = |precision| {
+                            let opts = RotateOptions {
+                                canvas,
+                                background: Some(background),
+                                filter: Some(filter),
+                                colorspace,
+                                precision,
+                                ..RotateOptions::new(degrees)
+                            };
+                            rotate(img, &opts).unwrap().into_bytes()
+                        };
+                        let (fixed, float) = (at(Precision::Fixed), at(Precision::Float));
+                        assert_eq!(fixed.len(), float.len());
+                        for (a, b) in fixed.iter().zip(&float) {
+                            worst = worst.max(a.abs_diff(*b));
+                            differ += usize::from(a != b);
+                        }
+                        samples += fixed.len();
+                    }
+                }
+            }
+        }
+        eprintln!("worst {worst}, {differ} of {samples} differ");
+        assert!(worst <= 1, "worst difference {worst} levels");
+        assert!(
+            differ * 100 < samples,
+            "{differ} of {samples} samples differ"
         );
     }
 }

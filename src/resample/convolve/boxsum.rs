@@ -15,7 +15,7 @@
 use rayon::prelude::*;
 
 use super::super::edge::Edge;
-use super::Plane;
+use super::plane::Plane;
 
 /// The mean of the `(2·radius + 1)²` pixels around each pixel of `plane`; `store` turns each
 /// output row into `stride` elements of `out`.

@@ -14,8 +14,8 @@
 use rayon::prelude::*;
 
 use super::super::edge::Edge;
-use super::Plane;
 use super::kernel_text::Kernel;
+use super::plane::Plane;
 
 /// `plane` correlated with `kernel` (whose weights sum to `sum`); `store` turns each output row
 /// into `stride` elements of `out`.

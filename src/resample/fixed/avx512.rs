@@ -17,8 +17,7 @@
 use std::arch::x86_64::*;
 use std::ops::Range;
 
-use super::kernel::{ENCODE_PAD, Horizontal, PAD};
-use super::table::{DecodeTable, LEVEL_SHIFT, SHIFT};
+use super::table::{DecodeTable, ENCODE_PAD, Horizontal, LEVEL_SHIFT, PAD, SHIFT};
 
 /// Whether the CPU has what these forms use.
 pub(super) fn available() -> bool {

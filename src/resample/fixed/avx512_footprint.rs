@@ -17,7 +17,7 @@ use std::arch::x86_64::*;
 
 #[cfg(target_arch = "x86_64")]
 use super::avx512::sum_quarters;
-use super::footprint_i16::{LANES, OUTSIDE, Pixels, Spot, Weights, fits};
+use super::patch::{LANES, OUTSIDE, Pixels, Spot, Weights, fits};
 #[cfg(target_arch = "x86_64")]
 use super::table::SHIFT;
 

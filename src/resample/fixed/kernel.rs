@@ -15,16 +15,11 @@
 //!
 //! Rounding is half up, `(Σ + 2^13) >> 14`, saturated to `i16` (what the vector pack does).
 
-use std::collections::HashMap;
 use std::ops::Range;
 use std::sync::OnceLock;
 
 use super::avx512;
-use super::table::{DecodeTable, FixedAxis, LEVEL_SHIFT, SHIFT};
-
-/// Samples past the end of a row the horizontal pass may read: its vector loads take 32
-/// samples from a group's first pixel. They are multiplied by zero weights.
-pub(crate) const PAD: usize = 32;
+use super::table::{DecodeTable, ENCODE_PAD, Horizontal, LEVEL_SHIFT, PAD, SHIFT};
 
 /// Whether this CPU runs the vector forms.
 pub(crate) fn vectorised() -> bool {
@@ -54,7 +49,7 @@ impl Tap for i16 {
 }
 
 /// Stored levels of an image filtered on its stored sRGB values, read straight from the
-/// source: their working value is `level · 2^LEVEL_SHIFT` ([`super::Codec8`]), so
+/// source: their working value is `level · 2^LEVEL_SHIFT` ([`Codec8`](super::codec::Codec8)), so
 /// `Σ w · level` has `SHIFT - LEVEL_SHIFT` fraction bits of a working sample, and the rounded
 /// result is bit for bit the one of the decoded rows. This saves decoding: a shrink reads each
 /// source row about six times, from the cache, as bytes.
@@ -92,9 +87,6 @@ pub(crate) fn encode(table: &[u8], src: &[i16], out: &mut [u8]) {
         encode_reference(table, src, out);
     }
 }
-
-/// Bytes after the last entry of an [`encode`] table: the vector form reads 4 bytes per entry.
-pub(crate) const ENCODE_PAD: usize = 3;
 
 fn encode_reference(table: &[u8], src: &[i16], out: &mut [u8]) {
     let top = (table.len() - 1 - ENCODE_PAD) as i32;
@@ -156,90 +148,8 @@ impl<'r, T: Tap> Vertical<'r, T> {
     }
 }
 
-/// The horizontal pass of one axis for `C`-channel rows (`C` = 1 or 3), its weights also laid
-/// out for the vector form.
-///
-/// The vector form multiplies pairs of neighbouring taps (`vpdpwssd`): a group of taps fills
-/// one 512-bit register of 32 samples, permuted so that each 32-bit lane holds the two taps of
-/// one channel. For RGB a lane quadruple is (R, G, B, unused) of one tap pair, four pairs (8
-/// taps) per group; for grey, 16 pairs (32 taps). `groups[o]` holds output `o`'s weight
-/// registers in that order, zero where a lane is unused or past the last tap. The vector form
-/// runs four outputs of up to four rows at once ([`Horizontal::filter_rows`]): one output's
-/// groups form a single chain of dependent multiply-adds, sixteen of them overlap.
-#[derive(Debug)]
-pub(crate) struct Horizontal<const C: usize> {
-    axis: FixedAxis,
-    /// Output `o`'s weight registers: `weights[groups[o].clone()]`. Outputs with the same
-    /// integer weights share their registers (every interior output of an integer ratio), so
-    /// a 4096 → 1024 row reads 256 bytes of weights instead of 256 KiB.
-    pub(super) groups: Vec<Range<usize>>,
-    pub(super) weights: Vec<Register>,
-    /// Which sample (from the group's first pixel) each of the 32 lanes takes.
-    pub(super) permute: [i16; 32],
-}
-
-/// One 512-bit register of weights, aligned so that loading it never spans two cache lines.
-#[derive(Debug, Clone, Copy)]
-#[repr(C, align(64))]
-pub(crate) struct Register(pub(super) [i16; 32]);
-
+/// The loops of the horizontal pass (its weight layout is in [`super::table`]).
 impl<const C: usize> Horizontal<C> {
-    /// Channels sharing a lane quadruple: 4 for RGB (one lane unused), 1 for grey.
-    const SLOTS: usize = if C == 1 { 1 } else { 4 };
-    /// Taps per group: two per 32-bit lane.
-    pub(super) const TAPS: usize = 2 * 16 / Self::SLOTS;
-
-    /// The pass for `axis`.
-    pub(crate) fn new(axis: FixedAxis) -> Horizontal<C> {
-        assert!(C == 1 || C == 3, "grey or RGB rows");
-        let lane = |j: usize| {
-            let (slot, half) = (j / 2, j % 2);
-            let (pair, channel) = (slot / Self::SLOTS, slot % Self::SLOTS);
-            (2 * pair + half, channel)
-        };
-        let permute = std::array::from_fn(|j| {
-            let (tap, channel) = lane(j);
-            if channel < C {
-                (tap * C + channel) as i16
-            } else {
-                0
-            }
-        });
-        let mut groups = Vec::with_capacity(axis.dst_len());
-        let mut weights = Vec::new();
-        let mut built: HashMap<&[i16], Range<usize>> = HashMap::new();
-        for o in 0..axis.dst_len() {
-            let (_, w) = axis.taps(o);
-            let range = built.entry(w).or_insert_with(|| {
-                let from = weights.len();
-                for group in 0..w.len().div_ceil(Self::TAPS) {
-                    weights.push(Register(std::array::from_fn(|j| {
-                        let (tap, channel) = lane(j);
-                        let k = group * Self::TAPS + tap;
-                        if channel < C {
-                            w.get(k).copied().unwrap_or(0)
-                        } else {
-                            0
-                        }
-                    })));
-                }
-                from..weights.len()
-            });
-            groups.push(range.clone());
-        }
-        Horizontal {
-            axis,
-            groups,
-            weights,
-            permute,
-        }
-    }
-
-    /// The fixed-point table.
-    pub(crate) fn axis(&self) -> &FixedAxis {
-        &self.axis
-    }
-
     /// Filters `src` (`src_len · C` samples followed by at least [`PAD`] readable ones) into
     /// `out` (`dst_len · C` samples).
     pub(crate) fn filter(&self, src: &[i16], out: &mut [i16]) {
@@ -265,12 +175,6 @@ impl<const C: usize> Horizontal<C> {
         }
     }
 
-    /// The first source pixel of output `o`.
-    #[inline]
-    pub(super) fn first(&self, o: usize) -> usize {
-        self.axis.first(o)
-    }
-
     fn filter_reference(&self, src: &[i16], out: &mut [i16]) {
         for (o, px) in out.chunks_exact_mut(C).enumerate() {
             let (first, w) = self.axis.taps(o);
@@ -288,11 +192,11 @@ impl<const C: usize> Horizontal<C> {
 
 #[cfg(test)]
 mod tests {
-    use super::super::super::edge::Edge;
-    use super::super::super::filter::Filter;
-    use super::super::super::weights::AxisWeights;
-    use super::super::table::SHAPES;
+    use super::super::table::{FixedAxis, SHAPES};
     use super::*;
+    use crate::resample::edge::Edge;
+    use crate::resample::filter::Filter;
+    use crate::resample::weights::AxisWeights;
 
     /// Seeded samples over the whole working range, ringing included.
     fn samples(n: usize, seed: u64) -> Vec<i16> {

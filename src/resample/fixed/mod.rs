@@ -18,8 +18,10 @@
 
 mod avx512;
 mod avx512_footprint;
+mod codec;
 pub(crate) mod footprint_i16;
 mod kernel;
+pub(crate) mod patch;
 mod table;
 
 use rayon::prelude::*;
@@ -28,10 +30,11 @@ use super::pipeline::{Passes, task_rows};
 use super::ring::Ring;
 use super::transfer::Colorspace;
 use super::weights::AxisWeights;
+pub(crate) use codec::Codec8;
+use kernel::Vertical;
 pub(crate) use kernel::decode;
-use kernel::{Horizontal, PAD, Vertical};
-use table::FixedAxis;
-pub(crate) use table::{Codec8, ONE, quantize};
+use table::{FixedAxis, Horizontal, PAD};
+pub(crate) use table::{ONE, quantize};
 
 /// The most taps an output may have for the fixed-point path. Each weight is within `2^-14`
 /// of its exact value, so an output's error is at most `taps · 2^-14` of full scale: 64 taps

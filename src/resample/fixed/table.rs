@@ -15,12 +15,8 @@
 
 use std::collections::HashMap;
 use std::ops::Range;
-use std::sync::OnceLock;
 
-use super::super::transfer::Colorspace;
 use super::super::weights::{AxisWeights, give_residue};
-use super::kernel::{self, ENCODE_PAD};
-use crate::color::srgb;
 
 /// Fraction bits of the weights: the weights of an output sum to `ONE`.
 pub(crate) const SHIFT: u32 = 14;
@@ -132,80 +128,102 @@ impl DecodeTable {
     }
 }
 
-/// The conversions between stored 8-bit levels and the fixed-point working samples.
+/// Samples past the end of a row the horizontal pass may read: its vector loads take 32
+/// samples from a group's first pixel. They are multiplied by zero weights.
+pub(crate) const PAD: usize = 32;
+
+/// Bytes after the last entry of an [`encode`] table: the vector form reads 4 bytes per entry.
+pub(crate) const ENCODE_PAD: usize = 3;
+
+/// The horizontal pass of one axis for `C`-channel rows (`C` = 1 or 3), its weights also laid
+/// out for the vector form.
+///
+/// The vector form multiplies pairs of neighbouring taps (`vpdpwssd`): a group of taps fills
+/// one 512-bit register of 32 samples, permuted so that each 32-bit lane holds the two taps of
+/// one channel. For RGB a lane quadruple is (R, G, B, unused) of one tap pair, four pairs (8
+/// taps) per group; for grey, 16 pairs (32 taps). `groups[o]` holds output `o`'s weight
+/// registers in that order, zero where a lane is unused or past the last tap. The vector form
+/// runs four outputs of up to four rows at once ([`Horizontal::filter_rows`]): one output's
+/// groups form a single chain of dependent multiply-adds, sixteen of them overlap.
 #[derive(Debug)]
-pub(crate) struct Codec8 {
-    /// The working value of each stored level.
-    pub(crate) decode: DecodeTable,
-    /// The stored level of each working value in `0..=ENCODE_MAX` (larger ones clamp to it),
-    /// then [`ENCODE_PAD`] unused bytes.
-    encode: Vec<u8>,
-    /// Whether the working samples are the stored levels `level << LEVEL_SHIFT` (filtering
-    /// the stored sRGB values): rows can then be read as levels, and encoding is arithmetic.
-    pub(crate) levels: bool,
+pub(crate) struct Horizontal<const C: usize> {
+    pub(super) axis: FixedAxis,
+    /// Output `o`'s weight registers: `weights[groups[o].clone()]`. Outputs with the same
+    /// integer weights share their registers (every interior output of an integer ratio), so
+    /// a 4096 → 1024 row reads 256 bytes of weights instead of 256 KiB.
+    pub(super) groups: Vec<Range<usize>>,
+    pub(super) weights: Vec<Register>,
+    /// Which sample (from the group's first pixel) each of the 32 lanes takes.
+    pub(super) permute: [i16; 32],
 }
 
-/// The largest working value the encoding table holds: 1.0 for linear light (and above every
-/// stored value's `level · 64`).
-const ENCODE_MAX: i16 = ONE as i16;
+/// One 512-bit register of weights, aligned so that loading it never spans two cache lines.
+#[derive(Debug, Clone, Copy)]
+#[repr(C, align(64))]
+pub(crate) struct Register(pub(super) [i16; 32]);
 
-impl Codec8 {
-    /// The tables for `colorspace`, built on first use (the linear encoding table is 16385
-    /// conversions in f64) and shared by every resize after.
-    pub(crate) fn get(colorspace: Colorspace) -> &'static Codec8 {
-        static SRGB: OnceLock<Codec8> = OnceLock::new();
-        static LINEAR: OnceLock<Codec8> = OnceLock::new();
-        match colorspace {
-            Colorspace::Srgb => SRGB.get_or_init(|| Codec8::new(colorspace)),
-            Colorspace::Linear => LINEAR.get_or_init(|| Codec8::new(colorspace)),
-        }
-    }
+impl<const C: usize> Horizontal<C> {
+    /// Channels sharing a lane quadruple: 4 for RGB (one lane unused), 1 for grey.
+    const SLOTS: usize = if C == 1 { 1 } else { 4 };
+    /// Taps per group: two per 32-bit lane.
+    pub(super) const TAPS: usize = 2 * 16 / Self::SLOTS;
 
-    /// The tables for `colorspace`.
-    fn new(colorspace: Colorspace) -> Codec8 {
-        let top = usize::from(ENCODE_MAX.unsigned_abs());
-        match colorspace {
-            Colorspace::Srgb => Codec8 {
-                decode: DecodeTable::new(std::array::from_fn(|k| (k as i16) << LEVEL_SHIFT)),
-                encode: (0..=top as i32).map(level).chain([0; ENCODE_PAD]).collect(),
-                levels: true,
-            },
-            Colorspace::Linear => Codec8 {
-                decode: DecodeTable::new(std::array::from_fn(|k| {
-                    (srgb::decode64(k as f64 / 255.0) * f64::from(ONE)).round() as i16
-                })),
-                encode: (0..=top)
-                    .map(|v| (srgb::encode64(v as f64 / f64::from(ONE)) * 255.0).round() as u8)
-                    .chain([0; ENCODE_PAD])
-                    .collect(),
-                levels: false,
-            },
-        }
-    }
-
-    /// The stored level of working values `src` into `out`, clamped to `0..=255`.
-    pub(crate) fn encode_row(&self, src: &[i16], out: &mut [u8]) {
-        if self.levels {
-            // The table's arithmetic, which the compiler vectorises (a table lookup it cannot).
-            for (o, &v) in out.iter_mut().zip(src) {
-                *o = level(i32::from(v).clamp(0, i32::from(ENCODE_MAX)));
+    /// The pass for `axis`.
+    pub(crate) fn new(axis: FixedAxis) -> Horizontal<C> {
+        assert!(C == 1 || C == 3, "grey or RGB rows");
+        let lane = |j: usize| {
+            let (slot, half) = (j / 2, j % 2);
+            let (pair, channel) = (slot / Self::SLOTS, slot % Self::SLOTS);
+            (2 * pair + half, channel)
+        };
+        let permute = std::array::from_fn(|j| {
+            let (tap, channel) = lane(j);
+            if channel < C {
+                (tap * C + channel) as i16
+            } else {
+                0
             }
-        } else {
-            kernel::encode(&self.encode, src, out);
+        });
+        let mut groups = Vec::with_capacity(axis.dst_len());
+        let mut weights = Vec::new();
+        let mut built: HashMap<&[i16], Range<usize>> = HashMap::new();
+        for o in 0..axis.dst_len() {
+            let (_, w) = axis.taps(o);
+            let range = built.entry(w).or_insert_with(|| {
+                let from = weights.len();
+                for group in 0..w.len().div_ceil(Self::TAPS) {
+                    weights.push(Register(std::array::from_fn(|j| {
+                        let (tap, channel) = lane(j);
+                        let k = group * Self::TAPS + tap;
+                        if channel < C {
+                            w.get(k).copied().unwrap_or(0)
+                        } else {
+                            0
+                        }
+                    })));
+                }
+                from..weights.len()
+            });
+            groups.push(range.clone());
+        }
+        Horizontal {
+            axis,
+            groups,
+            weights,
+            permute,
         }
     }
 
-    /// The stored level of the working value `v`, clamped to `0..=255`.
-    #[inline(always)]
-    pub(crate) fn encode(&self, v: i32) -> u8 {
-        self.encode[v.clamp(0, i32::from(ENCODE_MAX)) as usize]
+    /// The fixed-point table.
+    pub(crate) fn axis(&self) -> &FixedAxis {
+        &self.axis
     }
-}
 
-/// The nearest stored level of the working sample `v` (`0..=ENCODE_MAX`) of a stored value.
-#[inline(always)]
-fn level(v: i32) -> u8 {
-    ((v + (1 << (LEVEL_SHIFT - 1))) >> LEVEL_SHIFT).min(255) as u8
+    /// The first source pixel of output `o`.
+    #[inline]
+    pub(super) fn first(&self, o: usize) -> usize {
+        self.axis.first(o)
+    }
 }
 
 /// Table shapes the tests cover: shrinking and enlarging 4x, odd small ratios, and extremes
@@ -223,9 +241,9 @@ pub(super) const SHAPES: [(usize, usize); 7] = [
 
 #[cfg(test)]
 mod tests {
-    use super::super::super::edge::Edge;
-    use super::super::super::filter::Filter;
     use super::*;
+    use crate::resample::edge::Edge;
+    use crate::resample::filter::Filter;
 
     #[test]
     fn every_output_sums_to_one_and_zeros_stay_zero() {
@@ -253,35 +271,5 @@ mod tests {
                 }
             }
         }
-    }
-
-    #[test]
-    fn every_level_comes_back_in_both_colour_spaces() {
-        for colorspace in [Colorspace::Srgb, Colorspace::Linear] {
-            let codec = Codec8::new(colorspace);
-            let levels: Vec<u8> = (0..=255).collect();
-            let working: Vec<i16> = levels
-                .iter()
-                .map(|&k| codec.decode.samples[k as usize])
-                .collect();
-            let mut back = vec![0u8; 256];
-            codec.encode_row(&working, &mut back);
-            assert_eq!(back, levels, "{colorspace:?}");
-            assert!(
-                working.windows(2).all(|p| p[0] < p[1]),
-                "levels stay distinct"
-            );
-        }
-        let linear = Codec8::new(Colorspace::Linear);
-        assert_eq!(&linear.decode.samples[..3], &[0, 5, 10]);
-        assert_eq!(linear.decode.samples[255], ENCODE_MAX);
-        // Half the light is sRGB 187.5…: 188, as the f32 path gives.
-        let mut mid = [0u8];
-        linear.encode_row(&[(ONE / 2) as i16], &mut mid);
-        assert_eq!(mid[0], 188);
-        // Out-of-range values clamp.
-        let mut ends = [0u8; 2];
-        linear.encode_row(&[-300, 32000], &mut ends);
-        assert_eq!(ends, [0, 255]);
     }
 }

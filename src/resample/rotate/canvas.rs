@@ -1,11 +1,85 @@
-//! The background and the frame: the background colour as stored samples of every layout, and
-//! quarter turns, which permute pixels and place them in the frame over the background.
+//! The background and the frame: the [`Background`] option (parsed and printed), the background
+//! colour as stored samples of every layout, and quarter turns, which permute pixels and place
+//! them in the frame over the background.
+
+use std::fmt;
+use std::str::FromStr;
 
 use image::{DynamicImage, ImageBuffer, Pixel, imageops};
 
-use super::super::layout::with_alpha;
-use super::Background;
+use super::error::RotateError;
 use crate::color::srgb;
+use crate::resample::layout::with_alpha;
+
+/// What the output shows where the source does not cover it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Background {
+    /// Transparent black: an image without alpha gains an alpha channel.
+    Transparent,
+    /// An sRGB colour with alpha, 8 bits per channel as in `#rrggbbaa`.
+    Color([u8; 4]),
+}
+
+impl Background {
+    /// The background for an image that has (or has not) an alpha channel when none is chosen:
+    /// transparent for images with alpha, opaque black otherwise, so an RGB photo stays RGB (and
+    /// can go to JPEG) with its new edges antialiased against black, as Pillow does.
+    pub fn default_for(has_alpha: bool) -> Background {
+        if has_alpha {
+            Background::Transparent
+        } else {
+            Background::Color([0, 0, 0, 255])
+        }
+    }
+
+    /// `transparent`, or a colour `#rrggbb` / `#rrggbbaa` (the `#` optional).
+    pub fn parse(text: &str) -> Result<Background, RotateError> {
+        if text == "transparent" {
+            return Ok(Background::Transparent);
+        }
+        let hex = text.strip_prefix('#').unwrap_or(text);
+        let bad = || RotateError::Background {
+            text: text.to_string(),
+        };
+        if !(hex.len() == 6 || hex.len() == 8) || !hex.bytes().all(|b| b.is_ascii_hexdigit()) {
+            return Err(bad());
+        }
+        let byte = |i: usize| u8::from_str_radix(&hex[2 * i..2 * i + 2], 16).map_err(|_| bad());
+        let alpha = if hex.len() == 8 { byte(3)? } else { 255 };
+        Ok(Background::Color([byte(0)?, byte(1)?, byte(2)?, alpha]))
+    }
+
+    /// The colour as sRGB-encoded RGBA bytes (transparent is all zeros).
+    pub fn rgba(self) -> [u8; 4] {
+        match self {
+            Background::Transparent => [0; 4],
+            Background::Color(rgba) => rgba,
+        }
+    }
+
+    /// Whether the background is fully opaque, so the output needs no alpha channel for it.
+    pub fn is_opaque(self) -> bool {
+        self.rgba()[3] == 255
+    }
+}
+
+impl FromStr for Background {
+    type Err = RotateError;
+
+    fn from_str(s: &str) -> Result<Background, RotateError> {
+        Background::parse(s)
+    }
+}
+
+impl fmt::Display for Background {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Background::Transparent => f.write_str("transparent"),
+            Background::Color([r, g, b, 255]) => write!(f, "#{r:02x}{g:02x}{b:02x}"),
+            Background::Color([r, g, b, a]) => write!(f, "#{r:02x}{g:02x}{b:02x}{a:02x}"),
+        }
+    }
+}
 
 /// Conversions from an 8-bit sRGB background to stored samples of each depth.
 pub(super) trait FromByte: Copy {

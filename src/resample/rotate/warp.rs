@@ -33,7 +33,7 @@ use rayon::prelude::*;
 
 use super::super::filter::Filter;
 use super::super::transfer::{Codec, Colorspace, FloatCodec, IntCodec};
-use super::Background;
+use super::canvas::Background;
 use super::canvas::{FromByte, background_samples};
 use super::footprint_f32::{PhaseTable, clipped, inside, mul_add, taps_per_axis};
 use super::plan::Plan;

@@ -26,10 +26,11 @@ use image::{DynamicImage, ImageBuffer, Luma, Pixel, Rgb};
 use rayon::prelude::*;
 
 use super::super::filter::Filter;
-use super::super::fixed::footprint_i16::{self, LANES, MAX_TAPS, Pixels, READS, Spot, Weights};
+use super::super::fixed::footprint_i16;
+use super::super::fixed::patch::{LANES, MAX_TAPS, Pixels, READS, Spot, Weights};
 use super::super::fixed::{Codec8, ONE, decode, quantize};
 use super::super::transfer::Colorspace;
-use super::Background;
+use super::canvas::Background;
 use super::footprint_f32::{PHASES, PhaseTable, taps_per_axis};
 use super::plan::Plan;
 use super::warp::{BAND, BLOCK};
@@ -269,65 +270,5 @@ impl Patch {
                 o[LANES - 1] = ONE as i16;
             }
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::super::super::resize::Precision;
-    use super::super::{Canvas, RotateOptions, rotate};
-    use super::*;
-    use crate::pattern::photo_like;
-
-    #[test]
-    fn a_photo_stays_within_a_level_of_f32() {
-        let rgb = DynamicImage::ImageRgb8(photo_like(160));
-        let grey = DynamicImage::ImageLuma8(rgb.to_luma8());
-        let (mut samples, mut differ, mut worst) = (0usize, 0usize, 0u8);
-        for img in [&rgb, &grey] {
-            for colorspace in [Colorspace::Linear, Colorspace::Srgb] {
-                for filter in [
-                    Filter::Lanczos3,
-                    Filter::CatmullRom,
-                    Filter::Triangle,
-                    Filter::Lanczos4,
-                ] {
-                    for (degrees, canvas, background) in [
-                        (30.0, Canvas::Expand, Background::Color([0, 0, 0, 255])),
-                        (7.5, Canvas::Crop, Background::Color([255, 255, 255, 255])),
-                        (
-                            -100.3,
-                            Canvas::Expand,
-                            Background::Color([200, 200, 200, 255]),
-                        ),
-                    ] {
-                        let at = |precision| {
-                            let opts = RotateOptions {
-                                canvas,
-                                background: Some(background),
-                                filter: Some(filter),
-                                colorspace,
-                                precision,
-                                ..RotateOptions::new(degrees)
-                            };
-                            rotate(img, &opts).unwrap().into_bytes()
-                        };
-                        let (fixed, float) = (at(Precision::Fixed), at(Precision::Float));
-                        assert_eq!(fixed.len(), float.len());
-                        for (a, b) in fixed.iter().zip(&float) {
-                            worst = worst.max(a.abs_diff(*b));
-                            differ += usize::from(a != b);
-                        }
-                        samples += fixed.len();
-                    }
-                }
-            }
-        }
-        eprintln!("worst {worst}, {differ} of {samples} differ");
-        assert!(worst <= 1, "worst difference {worst} levels");
-        assert!(
-            differ * 100 < samples,
-            "{differ} of {samples} samples differ"
-        );
     }
 }
