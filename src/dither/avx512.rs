@@ -30,7 +30,7 @@ use std::arch::x86_64::*;
 
 use std::sync::atomic::{AtomicU32, AtomicUsize, Ordering};
 
-use super::diffusion::{DAMPING, OVERSHOOT, wait_until};
+use super::carry::{DAMPING, OVERSHOOT, wait_until};
 use super::nearest::{AXIS_BITS, LANE_COLORS, LaneTables, NearestSearch};
 use super::oklab::{INVERSE_CBRT_GUESS, TO_LAB, TO_LMS};
 use super::space::{Pixels, Working};
@@ -53,8 +53,8 @@ pub(crate) fn available() -> bool {
 /// The spaces whose map to the distance space the vector forms compute (Oklab of linear
 /// light, and the two identities): the tests compare the forms in each.
 #[cfg(test)]
-pub(crate) const SPACES: [super::Space; 3] = {
-    use super::{Colorspace, Distance, Space};
+pub(crate) const SPACES: [super::space::Space; 3] = {
+    use super::space::{Colorspace, Distance, Space};
     [
         Space {
             colorspace: Colorspace::Linear,

@@ -1,8 +1,7 @@
 //! The named palettes people reach for: greys, the PC and home-computer palettes, the web-safe
 //! cube and the fantasy consoles. Hex lists are from each system's usual published values (C64:
 //! Pepto's measured PAL colours; Game Boy: the DMG greens; PICO-8 and Sweetie 16: their authors').
-
-use super::palettes::Palette;
+//! Data only: `palettes.rs` makes each into a `Palette`.
 
 /// A built-in palette: its name, a one-line description and how to make its colours.
 #[derive(Debug, Clone, Copy)]
@@ -114,10 +113,10 @@ impl Builtin {
         BUILTINS.iter().find(|b| b.name.eq_ignore_ascii_case(name))
     }
 
-    /// Its colours as a [`Palette`].
-    pub fn palette(&self) -> Palette {
+    /// Its colours, in order.
+    pub(crate) fn rgb(&self) -> Vec<[u8; 3]> {
         let level = |i: usize, n: usize| ((i * 255 + (n - 1) / 2) / (n - 1)) as u8;
-        let colors: Vec<[u8; 3]> = match self.colors {
+        match self.colors {
             Colors::Hex(words) => words
                 .split_ascii_whitespace()
                 .map(|w| {
@@ -129,8 +128,7 @@ impl Builtin {
             Colors::Cube(n) => (0..n * n * n)
                 .map(|i| [level(i / (n * n), n), level(i / n % n, n), level(i % n, n)])
                 .collect(),
-        };
-        Palette::new(self.name, colors).expect("built-in palettes are valid")
+        }
     }
 }
 

@@ -27,131 +27,11 @@
 
 use std::sync::atomic::{AtomicU32, AtomicUsize, Ordering};
 
-use super::TRANSPARENT;
 use super::avx512;
-use super::matrix::{Matrix, parse_matrix};
+use super::carry::{DAMPING, OVERSHOOT, wait_until};
+use super::kernel::{Kernel, MAX_REACH};
 use super::nearest::NearestSearch;
-use super::space::Working;
-
-/// The farthest a kernel may reach: columns either side of the current pixel, and rows below
-/// it (the parsers reject larger kernels; the classic ones reach 2 and 2).
-pub const MAX_REACH: usize = 8;
-
-/// One destination of a pixel's error: `dx` pixels along the scan and `dy` rows down.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Tap {
-    /// Columns ahead in the scan direction (negative: behind).
-    pub dx: i32,
-    /// Rows down (0: this row, then `dx > 0`).
-    pub dy: u32,
-    /// Share of the error, already divided by the kernel's divisor.
-    pub weight: f32,
-}
-
-/// An error-diffusion kernel.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Kernel {
-    taps: Vec<Tap>,
-}
-
-impl Kernel {
-    /// A kernel of these taps.
-    pub fn new(taps: Vec<Tap>) -> Kernel {
-        Kernel { taps }
-    }
-
-    /// The taps.
-    pub fn taps(&self) -> &[Tap] {
-        &self.taps
-    }
-
-    /// The sum of the weights: the share of each pixel's error that is handed on.
-    pub fn total(&self) -> f32 {
-        self.taps.iter().map(|t| t.weight).sum()
-    }
-}
-
-/// The classic kernels.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ErrorDiffusion {
-    /// Floyd and Steinberg (1976), 7 3 5 1 / 16.
-    FloydSteinberg,
-    /// The 3-tap simplification, 3 3 2 / 8.
-    FalseFloydSteinberg,
-    /// Jarvis, Judice and Ninke (1976), 12 taps / 48.
-    JarvisJudiceNinke,
-    /// Stucki (1981), 12 taps / 42.
-    Stucki,
-    /// Burkes (1988), 7 taps / 32.
-    Burkes,
-    /// Sierra (three rows), 10 taps / 32.
-    Sierra,
-    /// Sierra's two-row kernel, 7 taps / 16.
-    Sierra2Row,
-    /// Sierra Lite, 2 1 1 / 4.
-    SierraLite,
-    /// Atkinson (Apple): 6 taps of 1/8, so only 3/4 of the error is handed on, by design:
-    /// highlights and shadows clip to the palette's extremes and contrast rises.
-    Atkinson,
-}
-
-impl ErrorDiffusion {
-    /// Every kernel with its `--method` name.
-    pub const ALL: [(ErrorDiffusion, &'static str); 9] = [
-        (ErrorDiffusion::FloydSteinberg, "floyd-steinberg"),
-        (ErrorDiffusion::FalseFloydSteinberg, "false-floyd-steinberg"),
-        (ErrorDiffusion::JarvisJudiceNinke, "jarvis-judice-ninke"),
-        (ErrorDiffusion::Stucki, "stucki"),
-        (ErrorDiffusion::Burkes, "burkes"),
-        (ErrorDiffusion::Sierra, "sierra"),
-        (ErrorDiffusion::Sierra2Row, "sierra-2row"),
-        (ErrorDiffusion::SierraLite, "sierra-lite"),
-        (ErrorDiffusion::Atkinson, "atkinson"),
-    ];
-
-    /// The kernel in the `--matrix` text format.
-    pub fn text(self) -> &'static str {
-        match self {
-            ErrorDiffusion::FloydSteinberg => "diffusion 16\n- * 7\n3 5 1",
-            ErrorDiffusion::FalseFloydSteinberg => "diffusion 8\n* 3\n3 2",
-            ErrorDiffusion::JarvisJudiceNinke => "diffusion 48\n- - * 7 5\n3 5 7 5 3\n1 3 5 3 1",
-            ErrorDiffusion::Stucki => "diffusion 42\n- - * 8 4\n2 4 8 4 2\n1 2 4 2 1",
-            ErrorDiffusion::Burkes => "diffusion 32\n- - * 8 4\n2 4 8 4 2",
-            ErrorDiffusion::Sierra => "diffusion 32\n- - * 5 3\n2 4 5 4 2\n- 2 3 2 -",
-            ErrorDiffusion::Sierra2Row => "diffusion 16\n- - * 4 3\n1 2 3 2 1",
-            ErrorDiffusion::SierraLite => "diffusion 4\n- * 2\n1 1 -",
-            ErrorDiffusion::Atkinson => "diffusion 8\n- * 1 1\n1 1 1 -\n- 1 - -",
-        }
-    }
-
-    /// The share of the error the kernel is documented to hand on: 1, except Atkinson's 3/4.
-    pub fn documented_total(self) -> f32 {
-        match self {
-            ErrorDiffusion::Atkinson => 0.75,
-            _ => 1.0,
-        }
-    }
-
-    /// The kernel.
-    pub fn kernel(self) -> Kernel {
-        match parse_matrix("built-in kernel", self.text()).expect("built-in kernels parse") {
-            Matrix::Diffusion(k) => k,
-            Matrix::Threshold(_) => unreachable!("built-in kernels are diffusion kernels"),
-        }
-    }
-}
-
-/// How far outside the unit cube an accumulated value may go before it is clamped. Clamping at
-/// the cube itself would drop error wherever the nearest colour (judged in Oklab) is not the
-/// nearest in the working space: a dark grey dithered to black and white in linear light turns
-/// white from linear 0.125 on (Oklab's midpoint), so its values swing down to -0.875, and
-/// clamping those at 0 brightens the area (sRGB 128 came out linear 0.252 instead of 0.216).
-/// One unit each side holds every such swing; beyond it, error that the palette cannot pay
-/// back (a colour outside its gamut) is dropped instead of growing without bound.
-pub(crate) const OVERSHOOT: f32 = 1.0;
-
-/// The share of an error too large for the palette to pay back that is still handed on.
-pub(crate) const DAMPING: f32 = 0.75;
+use super::space::{TRANSPARENT, Working};
 
 /// Per palette colour, the squared working-space distance to the nearest other (distinct)
 /// colour: the largest error a mix of that colour with its neighbour needs to carry. An error
@@ -501,26 +381,12 @@ impl ErrorRing {
     }
 }
 
-/// Wait until `progress` (of a row or band on another thread) reaches `n`.
-pub(crate) fn wait_until(progress: &AtomicUsize, n: usize) {
-    let mut spins = 0u32;
-    while progress.load(Ordering::Acquire) < n {
-        // The other thread may be descheduled on a busy machine.
-        if spins < 256 {
-            std::hint::spin_loop();
-            spins += 1;
-        } else {
-            std::thread::yield_now();
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use rand::{Rng, SeedableRng, rngs::StdRng};
 
     use super::*;
-    use crate::dither::matrix::{Matrix, parse_matrix};
+    use crate::dither::matrix::{ErrorDiffusion, Matrix, parse_matrix};
     use crate::dither::palettes::Palette;
     use crate::dither::space::{Colorspace, Space};
 

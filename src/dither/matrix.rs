@@ -1,5 +1,5 @@
-//! The text format of `--matrix FILE`, also used to write down the built-in diffusion kernels
-//! (so the format is exercised by every run).
+//! The text format of `--matrix FILE` and the [`Matrix`] it reads, also used to write down the
+//! classic diffusion kernels ([`ErrorDiffusion`], so the format is exercised by every run).
 //!
 //! ```text
 //! # Floyd–Steinberg. '#' starts a comment; blank lines are ignored.
@@ -21,9 +21,14 @@
 //!
 //! Threshold matrices tile the image. A file whose first non-blank character is `{` is read as
 //! the JSON form of the same two kinds ([`super::matrix_json`]).
+//!
+//! Import circle: this file and `matrix_json.rs` are the two syntaxes of one format. Both build
+//! the [`Matrix`] defined here, and [`parse_matrix`] here picks the syntax by the first character
+//! (the JSON tests compare the two forms through it), so each file needs the other; a third file
+//! holding only the type and the dispatch would leave the same pair depending on it both ways.
 
-use super::diffusion::{Kernel, MAX_REACH, Tap};
 use super::error::{DitherError, tokens};
+use super::kernel::{Kernel, MAX_REACH, Tap};
 use super::matrix_json::{is_json, parse_matrix_json};
 use super::ordered::ThresholdMap;
 
@@ -43,6 +48,76 @@ pub fn read_matrix(path: &std::path::Path) -> Result<Matrix, DitherError> {
         source,
     })?;
     parse_matrix(&path.display().to_string(), &text)
+}
+
+/// The classic kernels.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ErrorDiffusion {
+    /// Floyd and Steinberg (1976), 7 3 5 1 / 16.
+    FloydSteinberg,
+    /// The 3-tap simplification, 3 3 2 / 8.
+    FalseFloydSteinberg,
+    /// Jarvis, Judice and Ninke (1976), 12 taps / 48.
+    JarvisJudiceNinke,
+    /// Stucki (1981), 12 taps / 42.
+    Stucki,
+    /// Burkes (1988), 7 taps / 32.
+    Burkes,
+    /// Sierra (three rows), 10 taps / 32.
+    Sierra,
+    /// Sierra's two-row kernel, 7 taps / 16.
+    Sierra2Row,
+    /// Sierra Lite, 2 1 1 / 4.
+    SierraLite,
+    /// Atkinson (Apple): 6 taps of 1/8, so only 3/4 of the error is handed on, by design:
+    /// highlights and shadows clip to the palette's extremes and contrast rises.
+    Atkinson,
+}
+
+impl ErrorDiffusion {
+    /// Every kernel with its `--method` name.
+    pub const ALL: [(ErrorDiffusion, &'static str); 9] = [
+        (ErrorDiffusion::FloydSteinberg, "floyd-steinberg"),
+        (ErrorDiffusion::FalseFloydSteinberg, "false-floyd-steinberg"),
+        (ErrorDiffusion::JarvisJudiceNinke, "jarvis-judice-ninke"),
+        (ErrorDiffusion::Stucki, "stucki"),
+        (ErrorDiffusion::Burkes, "burkes"),
+        (ErrorDiffusion::Sierra, "sierra"),
+        (ErrorDiffusion::Sierra2Row, "sierra-2row"),
+        (ErrorDiffusion::SierraLite, "sierra-lite"),
+        (ErrorDiffusion::Atkinson, "atkinson"),
+    ];
+
+    /// The kernel in the `--matrix` text format.
+    pub fn text(self) -> &'static str {
+        match self {
+            ErrorDiffusion::FloydSteinberg => "diffusion 16\n- * 7\n3 5 1",
+            ErrorDiffusion::FalseFloydSteinberg => "diffusion 8\n* 3\n3 2",
+            ErrorDiffusion::JarvisJudiceNinke => "diffusion 48\n- - * 7 5\n3 5 7 5 3\n1 3 5 3 1",
+            ErrorDiffusion::Stucki => "diffusion 42\n- - * 8 4\n2 4 8 4 2\n1 2 4 2 1",
+            ErrorDiffusion::Burkes => "diffusion 32\n- - * 8 4\n2 4 8 4 2",
+            ErrorDiffusion::Sierra => "diffusion 32\n- - * 5 3\n2 4 5 4 2\n- 2 3 2 -",
+            ErrorDiffusion::Sierra2Row => "diffusion 16\n- - * 4 3\n1 2 3 2 1",
+            ErrorDiffusion::SierraLite => "diffusion 4\n- * 2\n1 1 -",
+            ErrorDiffusion::Atkinson => "diffusion 8\n- * 1 1\n1 1 1 -\n- 1 - -",
+        }
+    }
+
+    /// The share of the error the kernel is documented to hand on: 1, except Atkinson's 3/4.
+    pub fn documented_total(self) -> f32 {
+        match self {
+            ErrorDiffusion::Atkinson => 0.75,
+            _ => 1.0,
+        }
+    }
+
+    /// The kernel.
+    pub fn kernel(self) -> Kernel {
+        match parse_matrix("built-in kernel", self.text()).expect("built-in kernels parse") {
+            Matrix::Diffusion(k) => k,
+            Matrix::Threshold(_) => unreachable!("built-in kernels are diffusion kernels"),
+        }
+    }
 }
 
 /// What a kernel entry beyond [`MAX_REACH`] is told, in both formats.

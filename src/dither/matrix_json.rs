@@ -11,13 +11,16 @@
 //! (threshold, optional: largest rank + 1) and `"rows"` follow in any order. The entries of
 //! `"rows"` obey the text format's rules: `"*"` (the current pixel) once in the first row, with
 //! only `"-"` before it; weights are non-negative numbers; ranks whole numbers from 0.
+//!
+//! Import circle: with `matrix.rs`, which owns the [`Matrix`] this builds and the choice of
+//! syntax that calls [`parse_matrix_json`]; see its module doc.
 
 use std::fmt;
 
 use serde::de::{self, DeserializeSeed, Deserializer, MapAccess, SeqAccess, Visitor};
 
-use super::diffusion::{Kernel, MAX_REACH, Tap};
 use super::error::DitherError;
+use super::kernel::{Kernel, MAX_REACH, Tap};
 use super::matrix::{Matrix, reach_limit};
 use super::ordered::ThresholdMap;
 
@@ -296,8 +299,7 @@ impl<'de> Visitor<'de> for RowSeed {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::dither::diffusion::ErrorDiffusion;
-    use crate::dither::matrix::parse_matrix;
+    use crate::dither::matrix::{ErrorDiffusion, parse_matrix};
 
     fn error(text: &str) -> String {
         parse_matrix("m.json", text).unwrap_err().to_string()

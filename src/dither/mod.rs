@@ -15,10 +15,12 @@
 mod avx512;
 pub mod bluenoise;
 pub mod builtin;
+mod carry;
 pub mod diffusion;
 pub mod error;
 pub mod generate;
 pub mod indexed;
+pub mod kernel;
 pub mod matrix;
 pub mod matrix_json;
 pub mod nearest;
@@ -32,20 +34,18 @@ pub mod swatch;
 use image::DynamicImage;
 use rayon::prelude::*;
 
-pub use diffusion::{ErrorDiffusion, Kernel};
 pub use error::DitherError;
 pub use generate::Quantizer;
 pub use indexed::{IndexedFormat, IndexedImage};
+pub use kernel::Kernel;
+pub use matrix::ErrorDiffusion;
 pub use nearest::NearestSearch;
 pub use ordered::ThresholdMap;
 pub use palettes::Palette;
 pub use space::{Colorspace, Distance, Space, Working};
 
 use ordered::Thresholds;
-
-/// The index methods write for a transparent pixel, before the palette gets its transparent
-/// entry.
-pub(crate) const TRANSPARENT: u16 = u16::MAX;
+use space::TRANSPARENT;
 
 /// How each pixel's palette index is chosen.
 #[derive(Debug, Clone, PartialEq)]

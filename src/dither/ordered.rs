@@ -12,10 +12,9 @@
 use rand::{Rng, SeedableRng, rngs::StdRng};
 use rayon::prelude::*;
 
-use super::TRANSPARENT;
 use super::avx512;
 use super::nearest::NearestSearch;
-use super::space::Working;
+use super::space::{TRANSPARENT, Working};
 
 /// A tileable matrix of thresholds in (0, 1).
 #[derive(Debug, Clone, PartialEq)]

@@ -147,6 +147,13 @@ impl Palette {
     }
 }
 
+impl Builtin {
+    /// Its colours as a [`Palette`].
+    pub fn palette(&self) -> Palette {
+        Palette::new(self.name, self.rgb()).expect("built-in palettes are valid")
+    }
+}
+
 /// `#rrggbb` of a colour.
 pub fn hex(&[r, g, b]: &[u8; 3]) -> String {
     format!("#{r:02x}{g:02x}{b:02x}")

@@ -8,10 +8,9 @@
 //! the other diffusion kernels. The curve covers the smallest power-of-two square around the
 //! image; points outside the image are skipped.
 
-use super::TRANSPARENT;
-use super::diffusion::OVERSHOOT;
+use super::carry::OVERSHOOT;
 use super::nearest::NearestSearch;
-use super::space::Working;
+use super::space::{TRANSPARENT, Working};
 
 /// Errors remembered along the curve.
 const HISTORY: usize = 16;

@@ -1,13 +1,18 @@
 //! The two colour spaces of dithering: where error is accumulated (the *working* space: linear
 //! light by default, so a dithered area emits the light of the original) and where "nearest" is
 //! judged (the *distance* space: Oklab by default, so the chosen colour is the one that looks
-//! closest). Also the image's pixels loaded into the working space, with a transparency mask.
+//! closest). Also the image's pixels loaded into the working space, with a transparency mask,
+//! and the index every method writes for a masked pixel ([`TRANSPARENT`]).
 
 use image::DynamicImage;
 use rayon::prelude::*;
 
 use super::oklab;
 use crate::color::srgb;
+
+/// The index methods write for a transparent pixel, before the palette gets its transparent
+/// entry.
+pub(crate) const TRANSPARENT: u16 = u16::MAX;
 
 /// Where error diffusion accumulates error and ordered dithering mixes colours.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
