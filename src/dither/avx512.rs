@@ -1,5 +1,5 @@
 //! Error diffusion sixteen rows at a time, with AVX-512 intrinsics: the vector form of
-//! [`super::diffusion`]'s loop for kernels that reach one column either side and one row down
+//! `diffusion.rs`'s loop for kernels that reach one column either side and one row down
 //! (Floyd–Steinberg, its 3-tap form, Sierra Lite), palettes of up to
 //! [`LANE_COLORS`] colours and no transparency. Its 16-lane nearest-colour query also serves
 //! [`choose_row`]: plain nearest colour and the ordered methods' two-colour choice, sixteen
@@ -104,7 +104,7 @@ struct Band<'a> {
 }
 
 /// Diffuse every row of the image whose pixels are `pixels` (`width × height`, all opaque)
-/// into `out`, on `threads` threads: the same indices as [`super::diffusion`]'s loop with
+/// into `out`, on `threads` threads: the same indices as `diffusion.rs`'s loop with
 /// these taps, `payback` that loop's limits on large errors (per colour).
 ///
 /// Bands run as a wavefront, band `b` on thread `b % threads`: a band works on step `t` once
@@ -184,7 +184,7 @@ pub(crate) fn diffuse(
 
 /// Row `y` of an opaque `width × height` image into `out`, sixteen pixels at a time: each
 /// pixel's nearest colour ([`super::nearest::NearestSearch::nearest`]), or, given a threshold
-/// per pixel, the colour [`super::ordered::choose`] picks at it. The same indices as those
+/// per pixel, the colour `choose` in `ordered.rs` picks at it. The same indices as those
 /// functions (tested).
 ///
 /// Panics unless [`available`], or if the image is too large for 32-bit gather offsets.

@@ -402,7 +402,7 @@ impl NearestSearch {
 /// candidate mask, and a colour table of two 16-lane registers.
 pub(crate) const LANE_COLORS: usize = 32;
 
-/// The grid as the vector forms of error diffusion read it ([`super::avx512`]): every cell a
+/// The grid as the vector forms of error diffusion read it (`avx512.rs`): every cell a
 /// bit mask of its candidates (one bit for a cell with one), so a lane needs one gather and no
 /// branch to know whether it must rank, and the colours per channel in 32-entry arrays that
 /// two registers hold.

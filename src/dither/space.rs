@@ -218,7 +218,7 @@ impl Working<'_> {
         }
     }
 
-    /// The pixels as stored, for the vector forms that gather them ([`super::avx512`]).
+    /// The pixels as stored, for the vector forms that gather them (`avx512.rs`).
     pub(crate) fn pixels(&self) -> &Pixels<'_> {
         &self.pixels
     }

@@ -4,7 +4,7 @@
 //! The kernels are the textbook ones, unnormalised except the Gaussian (given with its
 //! `1 / (σ√(2π))` factor so that, like every other kernel here, it has unit area and can be
 //! compared with the others on a plot). Weight tables normalise whatever they sample
-//! ([`super::weights`]), so a kernel's absolute scale never reaches the pixels.
+//! (`weights.rs`), so a kernel's absolute scale never reaches the pixels.
 //!
 //! The cubics are the Mitchell–Netravali family `k(B, C)` (Mitchell & Netravali, *Reconstruction
 //! Filters in Computer Graphics*, 1988): Hermite (0, 0), B-spline (1, 0), Mitchell (1/3, 1/3),

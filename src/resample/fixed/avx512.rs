@@ -1,5 +1,5 @@
-//! The vector forms of [`super::kernel`]'s loops, with AVX-512 intrinsics: with its sibling
-//! [`super::avx512_footprint`], the crate's only `unsafe` code (as tiny-skia keeps its own in
+//! The vector forms of `kernel.rs`'s loops, with AVX-512 intrinsics: with its sibling
+//! `avx512_footprint.rs`, the crate's only `unsafe` code (as tiny-skia keeps its own in
 //! `wide/`).
 //!
 //! Why intrinsics: the speed of this path is two instructions LLVM does not reach from scalar
@@ -9,7 +9,7 @@
 //! Safety rests on two things, both local to each function: the public wrappers run the
 //! `#[target_feature]` bodies only after [`available`] saw the features, and every load and
 //! store is bounded by slice lengths asserted at the top (or masked to the slice's end).
-//! [`super::kernel`]'s tests compare every function with its portable reference.
+//! `kernel.rs`'s tests compare every function with its portable reference.
 
 #![allow(unsafe_code)]
 
@@ -33,7 +33,7 @@ pub(super) fn available() -> bool {
     false
 }
 
-/// [`super::kernel::decode`]; only called when [`available`].
+/// `kernel::decode`; only called when [`available`].
 pub(super) fn decode(table: &DecodeTable, src: &[u8], out: &mut [i16]) {
     assert!(available() && src.len() == out.len());
     #[cfg(target_arch = "x86_64")]
@@ -43,7 +43,7 @@ pub(super) fn decode(table: &DecodeTable, src: &[u8], out: &mut [i16]) {
     }
 }
 
-/// [`super::kernel::encode`]; only called when [`available`].
+/// `kernel::encode`; only called when [`available`].
 pub(super) fn encode(table: &[u8], src: &[i16], out: &mut [u8]) {
     assert!(available() && src.len() == out.len() && table.len() > ENCODE_PAD);
     #[cfg(target_arch = "x86_64")]
@@ -53,7 +53,7 @@ pub(super) fn encode(table: &[u8], src: &[i16], out: &mut [u8]) {
     }
 }
 
-/// [`super::kernel::Vertical::apply`] on taps packed in pairs; only called when [`available`].
+/// `kernel::Vertical::apply` on taps packed in pairs; only called when [`available`].
 pub(super) fn vertical(pairs: &[(i32, &[i16], &[i16])], out: &mut [i16], cols: Range<usize>) {
     check_vertical(pairs, out, &cols);
     #[cfg(target_arch = "x86_64")]
@@ -63,7 +63,7 @@ pub(super) fn vertical(pairs: &[(i32, &[i16], &[i16])], out: &mut [i16], cols: R
     }
 }
 
-/// The vertical pass over rows of stored levels (`u8` [`super::kernel::Tap`]); only called
+/// The vertical pass over rows of stored levels (`u8` `kernel::Tap`); only called
 /// when [`available`].
 pub(super) fn vertical_levels(pairs: &[(i32, &[u8], &[u8])], out: &mut [i16], cols: Range<usize>) {
     check_vertical(pairs, out, &cols);

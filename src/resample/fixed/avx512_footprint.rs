@@ -1,7 +1,7 @@
-//! [`super::footprint_i16`]'s loop with AVX-512 intrinsics, following [`super::avx512`]'s rules:
+//! `footprint_i16.rs`'s loop with AVX-512 intrinsics, following [`super::avx512`]'s rules:
 //! the wrapper runs the `#[target_feature]` body only after the features were seen
 //! ([`super::kernel::vectorised`]) and asserts every bound the loads rely on first;
-//! [`super::footprint_i16`]'s tests compare it with the portable reference bit for bit.
+//! `footprint_i16.rs`'s tests compare it with the portable reference bit for bit.
 //!
 //! Per footprint and pair of rows: eight pixels of each row are loaded, interleaved sample by
 //! sample (`vpunpcklwd`/`vpunpckhwd`: the even and the odd pixels), and one `vpdpwssd` each
@@ -21,7 +21,7 @@ use super::patch::{LANES, OUTSIDE, Pixels, Spot, Weights, fits};
 #[cfg(target_arch = "x86_64")]
 use super::table::SHIFT;
 
-/// [`super::footprint_i16::footprints`]; only called when [`super::kernel::vectorised`].
+/// `footprint_i16::footprints`; only called when [`super::kernel::vectorised`].
 pub(super) fn footprints<const N: usize>(
     patch: Pixels<'_>,
     table: &[Weights],

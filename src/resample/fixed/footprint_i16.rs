@@ -1,4 +1,4 @@
-//! The fixed-point 2-D footprint of `rotate` (`super::super::rotate`): at each listed point of a
+//! The fixed-point 2-D footprint of `rotate` (`warp_fixed.rs` there): at each listed point of a
 //! patch, `Σ_i wx_i Σ_j wy_j · pixel(x0 + i, y0 + j)` over `N × N` working pixels, in `i32`
 //! sums of `i16` samples and weights, as a portable reference and, where the CPU has AVX-512
 //! (the same features as [`super::kernel`]'s), as the vector form in

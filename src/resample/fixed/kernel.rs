@@ -49,7 +49,7 @@ impl Tap for i16 {
 }
 
 /// Stored levels of an image filtered on its stored sRGB values, read straight from the
-/// source: their working value is `level · 2^LEVEL_SHIFT` ([`Codec8`](super::codec::Codec8)), so
+/// source: their working value is `level · 2^LEVEL_SHIFT` (`Codec8`, `codec.rs`), so
 /// `Σ w · level` has `SHIFT - LEVEL_SHIFT` fraction bits of a working sample, and the rounded
 /// result is bit for bit the one of the decoded rows. This saves decoding: a shrink reads each
 /// source row about six times, from the cache, as bytes.

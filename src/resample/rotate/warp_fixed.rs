@@ -1,5 +1,5 @@
 //! `rotate`'s fixed-point path for 8-bit grey and RGB images onto an opaque background (the
-//! photo default, [`Precision::Fixed`](super::super::Precision)): the same footprint as
+//! photo default, [`Precision::Fixed`](super::super::resize::Precision::Fixed)): the same footprint as
 //! `warp.rs`, with `i16` samples and weights and `i32` sums ([`footprint_i16`]).
 //!
 //! Why a second path: the f32 one spends most of its time in conversions — decoding each patch
