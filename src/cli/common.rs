@@ -80,3 +80,19 @@ pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
     }
     Ok((w, h))
 }
+
+/// A `WxH` size argument, printed as it is written, so that a library's default size can be a
+/// clap default.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Size(pub (u32, u32));
+
+impl std::fmt::Display for Size {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}x{}", self.0.0, self.0.1)
+    }
+}
+
+/// [`parse_size`] into a [`Size`].
+pub fn parse_size_arg(s: &str) -> Result<Size, String> {
+    parse_size(s).map(Size)
+}

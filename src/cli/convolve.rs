@@ -42,10 +42,10 @@ pub struct Args {
     #[arg(long, value_name = "SIGMA,AMOUNT", value_parser = parse_unsharp, allow_hyphen_values = true)]
     unsharp: Option<(f64, f64)>,
     /// What taps beyond the image read: clamp, reflect, wrap or transparent.
-    #[arg(long, value_name = "MODE", default_value = "clamp", value_parser = parse_edge)]
+    #[arg(long, value_name = "MODE", default_value = Edge::default().name(), value_parser = parse_edge)]
     edge: Edge,
     /// Filter linear light (`linear`, physically right) or the stored sRGB values (`srgb`).
-    #[arg(long, value_name = "SPACE", default_value = "linear", value_parser = parse_colorspace)]
+    #[arg(long, value_name = "SPACE", default_value = Colorspace::default().name(), value_parser = parse_colorspace)]
     colorspace: Colorspace,
     #[command(flatten)]
     input_options: InputOptions,

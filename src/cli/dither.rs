@@ -7,12 +7,11 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 use clap::ValueEnum;
-use toolkit::dither::matrix::{Matrix, read_matrix};
+use toolkit::dither::matrix::read_matrix;
 use toolkit::dither::palettes::hex;
-use toolkit::dither::swatch::swatch;
 use toolkit::dither::{
-    self, Colorspace, Distance, DitherOptions, IndexedFormat, IndexedImage, Method, Palette,
-    PaletteChoice, Quantizer, Space,
+    self, Colorspace, DEFAULT_COLORS, Distance, DitherOptions, IndexedImage, Method, Palette,
+    PaletteChoice, PaletteFormat, Quantizer, Space,
 };
 use toolkit::io::{self, Location, OutputFormat, ReadOptions};
 use toolkit::metrics;
@@ -54,7 +53,7 @@ pub struct Args {
     #[arg(long, value_name = "N")]
     colors: Option<usize>,
     /// How --colors chooses the palette.
-    #[arg(long, value_enum, default_value_t = QuantizerArg::Kmeans)]
+    #[arg(long, value_enum, default_value_t = Quantizer::default().into())]
     quantizer: QuantizerArg,
     /// Dithering method (see below).
     #[arg(long, value_parser = parse_method, default_value = "floyd-steinberg")]
@@ -69,21 +68,21 @@ pub struct Args {
     #[arg(
         long,
         value_name = "S",
-        default_value_t = 1.0,
+        default_value_t = DitherOptions::default().strength,
         allow_negative_numbers = true
     )]
     strength: f32,
     /// Seed of the random method.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = DitherOptions::default().seed)]
     seed: u64,
     /// Where error accumulates: linear light (gamma-correct) or the stored sRGB values.
-    #[arg(long, value_enum, default_value_t = ColorspaceArg::Linear)]
+    #[arg(long, value_enum, default_value_t = Colorspace::default().into())]
     colorspace: ColorspaceArg,
     /// How the nearest palette colour is judged.
-    #[arg(long, value_enum, default_value_t = DistanceArg::Oklab)]
+    #[arg(long, value_enum, default_value_t = Distance::default().into())]
     distance: DistanceArg,
     /// Pixels with alpha below A (0 to 255) become transparent; 0 keeps every pixel opaque.
-    #[arg(long, value_name = "A", default_value_t = 1)]
+    #[arg(long, value_name = "A", default_value_t = DitherOptions::default().alpha_threshold)]
     alpha_threshold: u8,
     /// Write the palette used: .gpl (GIMP), .png (swatches), anything else #rrggbb lines.
     #[arg(long, value_name = "FILE")]
@@ -126,6 +125,62 @@ enum DistanceArg {
     Rgb,
 }
 
+impl From<Quantizer> for QuantizerArg {
+    fn from(q: Quantizer) -> QuantizerArg {
+        match q {
+            Quantizer::KMeans => QuantizerArg::Kmeans,
+            Quantizer::MedianCut => QuantizerArg::MedianCut,
+        }
+    }
+}
+
+impl From<QuantizerArg> for Quantizer {
+    fn from(q: QuantizerArg) -> Quantizer {
+        match q {
+            QuantizerArg::Kmeans => Quantizer::KMeans,
+            QuantizerArg::MedianCut => Quantizer::MedianCut,
+        }
+    }
+}
+
+impl From<Colorspace> for ColorspaceArg {
+    fn from(c: Colorspace) -> ColorspaceArg {
+        match c {
+            Colorspace::Linear => ColorspaceArg::Linear,
+            Colorspace::Srgb => ColorspaceArg::Srgb,
+        }
+    }
+}
+
+impl From<ColorspaceArg> for Colorspace {
+    fn from(c: ColorspaceArg) -> Colorspace {
+        match c {
+            ColorspaceArg::Linear => Colorspace::Linear,
+            ColorspaceArg::Srgb => Colorspace::Srgb,
+        }
+    }
+}
+
+impl From<Distance> for DistanceArg {
+    fn from(d: Distance) -> DistanceArg {
+        match d {
+            Distance::Oklab => DistanceArg::Oklab,
+            Distance::Linear => DistanceArg::Linear,
+            Distance::Rgb => DistanceArg::Rgb,
+        }
+    }
+}
+
+impl From<DistanceArg> for Distance {
+    fn from(d: DistanceArg) -> Distance {
+        match d {
+            DistanceArg::Oklab => Distance::Oklab,
+            DistanceArg::Linear => Distance::Linear,
+            DistanceArg::Rgb => Distance::Rgb,
+        }
+    }
+}
+
 fn parse_method(s: &str) -> Result<Method, String> {
     Method::from_name(s).ok_or_else(|| {
         format!(
@@ -134,9 +189,6 @@ fn parse_method(s: &str) -> Result<Method, String> {
         )
     })
 }
-
-/// Default palette size when neither --palette nor --colors is given: what GIF holds.
-const DEFAULT_COLORS: usize = 256;
 
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let read = ReadOptions {
@@ -147,17 +199,11 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         Some(spec) => PaletteChoice::Given(Palette::resolve(spec, read)?),
         None => PaletteChoice::Generate {
             colors: args.colors.unwrap_or(DEFAULT_COLORS),
-            quantizer: match args.quantizer {
-                QuantizerArg::Kmeans => Quantizer::KMeans,
-                QuantizerArg::MedianCut => Quantizer::MedianCut,
-            },
+            quantizer: args.quantizer.into(),
         },
     };
     let method = match &args.matrix {
-        Some(path) => match read_matrix(Path::new(path))? {
-            Matrix::Diffusion(kernel) => Method::Diffusion(kernel),
-            Matrix::Threshold(map) => Method::Ordered(map),
-        },
+        Some(path) => Method::from(read_matrix(Path::new(path))?),
         None => args.method.clone(),
     };
     let location = Location::parse(&args.out);
@@ -165,15 +211,8 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let opts = DitherOptions {
         method,
         space: Space {
-            colorspace: match args.colorspace {
-                ColorspaceArg::Linear => Colorspace::Linear,
-                ColorspaceArg::Srgb => Colorspace::Srgb,
-            },
-            distance: match args.distance {
-                DistanceArg::Oklab => Distance::Oklab,
-                DistanceArg::Linear => Distance::Linear,
-                DistanceArg::Rgb => Distance::Rgb,
-            },
+            colorspace: args.colorspace.into(),
+            distance: args.distance.into(),
         },
         serpentine: args.serpentine,
         strength: args.strength,
@@ -225,12 +264,7 @@ fn write_output(
     location: &Location,
     args: &Args,
 ) -> anyhow::Result<()> {
-    let indexed = match format {
-        OutputFormat::Gif => Some(IndexedFormat::Gif),
-        OutputFormat::Png if out.palette().len() <= 256 => Some(IndexedFormat::Png),
-        _ => None,
-    };
-    let Some(indexed) = indexed else {
+    let Some(indexed) = out.indexed_format(format) else {
         return args.output.write(&out.to_image(), &args.out);
     };
     let bytes = out.encode(indexed).with_context(|| format!("{location}"))?;
@@ -248,18 +282,10 @@ fn write_output(
 }
 
 fn write_palette(palette: &Palette, path: &Path) -> anyhow::Result<()> {
-    let ext = path
-        .extension()
-        .map(|e| e.to_string_lossy().to_ascii_lowercase());
-    let bytes = match ext.as_deref() {
-        Some("gpl") => palette.to_gpl().into_bytes(),
-        Some("png") => {
-            io::encode_image(&swatch(palette).into(), OutputFormat::Png)
-                .with_context(|| format!("{}: cannot encode the swatches", path.display()))?
-                .0
-        }
-        _ => palette.to_hex_lines().into_bytes(),
-    };
+    // Only the swatches' encoding can fail.
+    let bytes = PaletteFormat::from_path(path)
+        .encode(palette)
+        .with_context(|| format!("{}: cannot encode the swatches", path.display()))?;
     io::write_atomically(path, &bytes)?;
     Ok(())
 }

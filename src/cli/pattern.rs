@@ -4,7 +4,7 @@ use std::process::ExitCode;
 
 use toolkit::pattern::{self, Pattern, PatternOptions};
 
-use super::common::{OutputOptions, parse_size};
+use super::common::{OutputOptions, Size, parse_size_arg};
 
 /// Arguments of `toolkit pattern`.
 #[derive(Debug, clap::Args)]
@@ -15,13 +15,13 @@ pub struct Args {
     /// Output image (`-` for standard output).
     out: String,
     /// Size in pixels.
-    #[arg(long, value_name = "WxH", default_value = "512x512", value_parser = parse_size)]
-    size: (u32, u32),
+    #[arg(long, value_name = "WxH", default_value_t = Size((PatternOptions::default().width, PatternOptions::default().height)), value_parser = parse_size_arg)]
+    size: Size,
     /// Checkerboard square size in pixels.
-    #[arg(long, default_value_t = 8)]
+    #[arg(long, default_value_t = PatternOptions::default().cell)]
     cell: u32,
     /// Samples per pixel along each axis, box-averaged in linear light (1 = pixel centre only).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = PatternOptions::default().supersample)]
     supersample: u32,
     /// Store 16 bits per channel (PNG, TIFF, PNM) instead of 8.
     #[arg(long)]
@@ -41,11 +41,12 @@ fn parse_pattern(s: &str) -> Result<Pattern, String> {
 }
 
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    let Size((width, height)) = args.size;
     let img = pattern::render(
         args.kind,
         PatternOptions {
-            width: args.size.0,
-            height: args.size.1,
+            width,
+            height,
             cell: args.cell,
             supersample: args.supersample,
             sixteen_bit: args.sixteen_bit,

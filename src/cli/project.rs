@@ -1,8 +1,8 @@
 //! `toolkit project`: project points through a camera (perspective, shifted, orthographic,
 //! oblique, axonometric) and report image-plane and pixel positions; `--draw` draws a wireframe.
 
+use std::fmt;
 use std::io::{Read, Write};
-use std::path::Path;
 use std::process::ExitCode;
 
 use anyhow::{Context, bail};
@@ -10,11 +10,11 @@ use glam::{DVec2, DVec3};
 use image::DynamicImage;
 use serde::Serialize;
 use toolkit::project::{
-    Axis, Axonometric, BUILT_IN, Camera, CameraSpec, Canvas, Extent, FieldOfView, Handedness,
+    Axis, Axonometric, Camera, CameraSpec, Canvas, Extent, FieldOfView, Handedness, PointError,
     Projected, Projection, Sensor, View, Wireframe, parse_points, parse_vec3, sheet,
 };
 
-use super::common::{OutputOptions, parse_size, write_json};
+use super::common::{OutputOptions, Size, parse_size_arg, write_json};
 use super::fov::{AxisArg, angle, length, sensor};
 
 /// Arguments of `toolkit project`.
@@ -31,8 +31,8 @@ pub struct Args {
     #[arg(long, value_enum, default_value_t = Kind::Perspective)]
     kind: Kind,
     /// The viewpoint e.
-    #[arg(long, value_name = "X,Y,Z", default_value = "0,0,0", value_parser = parse_vec3, allow_hyphen_values = true)]
-    eye: DVec3,
+    #[arg(long, value_name = "X,Y,Z", default_value_t = Point(CameraSpec::DEFAULT_EYE), value_parser = point, allow_hyphen_values = true)]
+    eye: Point,
     /// A point to look at (instead of --dir).
     #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, conflicts_with = "dir", allow_hyphen_values = true)]
     at: Option<DVec3>,
@@ -40,8 +40,8 @@ pub struct Args {
     #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, allow_hyphen_values = true)]
     dir: Option<DVec3>,
     /// Up hint.
-    #[arg(long, value_name = "X,Y,Z", default_value = "0,1,0", value_parser = parse_vec3, allow_hyphen_values = true)]
-    up: DVec3,
+    #[arg(long, value_name = "X,Y,Z", default_value_t = Point(CameraSpec::DEFAULT_UP), value_parser = point, allow_hyphen_values = true)]
+    up: Point,
     /// right: the lecture's right-handed frame (u = up × w); course: the course scene files'
     /// (right = up × forward: looking along +z with +y up, +x is on the right).
     #[arg(long, value_enum, default_value_t = HandArg::Right)]
@@ -72,18 +72,18 @@ pub struct Args {
     #[arg(
         long,
         value_name = "SIZE",
-        default_value_t = 2.0,
+        default_value_t = Extent::DEFAULT_SIZE,
         allow_hyphen_values = true
     )]
     view_size: f64,
     /// Oblique: the image direction receding points move in (degrees if no unit).
-    #[arg(long, value_name = "ANGLE", value_parser = angle, default_value = "45", allow_hyphen_values = true)]
+    #[arg(long, value_name = "ANGLE", value_parser = angle, default_value_t = Projection::OBLIQUE_ANGLE_DEG, allow_hyphen_values = true)]
     angle: f64,
     /// Oblique: image displacement per unit depth (1 cavalier, 0.5 cabinet).
     #[arg(
         long,
         value_name = "K",
-        default_value_t = 0.5,
+        default_value_t = Projection::CABINET_DEPTH_SCALE,
         allow_hyphen_values = true
     )]
     depth_scale: f64,
@@ -95,8 +95,8 @@ pub struct Args {
     #[arg(long, value_name = "ANGLE", value_parser = angle, allow_hyphen_values = true)]
     azimuth: Option<f64>,
     /// Image size in pixels (with --sheet: each panel's size).
-    #[arg(long, value_name = "WxH", default_value = "640x480", value_parser = parse_size)]
-    size: (u32, u32),
+    #[arg(long, value_name = "WxH", default_value_t = Size(CameraSpec::DEFAULT_SIZE), value_parser = parse_size_arg)]
+    size: Size,
     /// Print JSON instead of CSV.
     #[arg(long)]
     json: bool,
@@ -141,6 +141,21 @@ pub enum HandArg {
     Course,
 }
 
+/// A point argument, printed as it is written (`x,y,z`), so that a library default can be the
+/// clap default.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Point(DVec3);
+
+impl fmt::Display for Point {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{},{},{}", self.0.x, self.0.y, self.0.z)
+    }
+}
+
+fn point(s: &str) -> Result<Point, PointError> {
+    parse_vec3(s).map(Point)
+}
+
 fn parse_vec2(s: &str) -> Result<DVec2, String> {
     let bad = || format!("invalid shift '{s}': expected two finite numbers X,Y, like 0,0.25");
     let (x, y) = s.split_once(',').ok_or_else(bad)?;
@@ -166,8 +181,9 @@ impl Args {
                     .unwrap_or(Axonometric::DIMETRIC_ELEVATION_DEG),
             )?),
             Kind::Trimetric => Some(Axonometric::trimetric(
-                self.azimuth.unwrap_or(30.0),
-                self.elevation.unwrap_or(25.0),
+                self.azimuth.unwrap_or(Axonometric::TRIMETRIC_AZIMUTH_DEG),
+                self.elevation
+                    .unwrap_or(Axonometric::TRIMETRIC_ELEVATION_DEG),
             )?),
             _ => None,
         };
@@ -181,10 +197,7 @@ impl Args {
             (Some(a), None, None) => View::Dir(a.view_dir()),
             (None, Some(at), _) => View::At(at),
             (None, None, Some(d)) => View::Dir(d),
-            (None, None, None) => View::Dir(match handedness {
-                Handedness::Right => -DVec3::Z,
-                Handedness::Course => DVec3::Z,
-            }),
+            (None, None, None) => View::Dir(handedness.default_view_dir()),
         };
         let perspective = self.kind == Kind::Perspective;
         if !perspective && (self.shift.is_some() || self.plane_normal.is_some()) {
@@ -200,7 +213,7 @@ impl Args {
                     (_, Some(ha), _) => FieldOfView::HalfVerticalDeg(ha),
                     (fov, None, None) => FieldOfView::FullDeg {
                         axis,
-                        deg: fov.unwrap_or(60.0),
+                        deg: fov.unwrap_or(FieldOfView::DEFAULT_FULL_DEG),
                     },
                 };
                 Projection::Perspective {
@@ -216,14 +229,15 @@ impl Args {
             },
             _ => Projection::Orthographic { extent },
         };
+        let Size((width, height)) = self.size;
         Ok(Camera::new(&CameraSpec {
-            eye: self.eye,
+            eye: self.eye.0,
             view,
-            up: self.up,
+            up: self.up.0,
             handedness,
             projection,
-            width: self.size.0,
-            height: self.size.1,
+            width,
+            height,
         })?)
     }
 
@@ -250,20 +264,6 @@ impl Args {
         }
         Ok(points)
     }
-}
-
-fn wireframe(object: &str) -> anyhow::Result<Wireframe> {
-    if let Some(w) = Wireframe::built_in(object) {
-        return Ok(w);
-    }
-    if object.to_ascii_lowercase().ends_with(".obj") || Path::new(object).exists() {
-        return Ok(Wireframe::from_obj(Path::new(object))?);
-    }
-    let names: Vec<_> = BUILT_IN.iter().map(|(n, _)| *n).collect();
-    bail!(
-        "unknown object '{object}': expected {} or an OBJ file",
-        names.join(", ")
-    )
 }
 
 /// One point's line of output.
@@ -297,9 +297,10 @@ impl Row {
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let points = args.read_points()?;
     if let Some(out) = &args.draw {
-        let wire = wireframe(&args.object)?;
+        let wire = Wireframe::resolve(&args.object)?;
         let img = if args.sheet {
-            sheet(&wire, &points, args.size.0, args.size.1)?
+            let Size((width, height)) = args.size;
+            sheet(&wire, &points, width, height)?
         } else {
             let cam = args.camera()?;
             let mut canvas = Canvas::new(cam.width(), cam.height());

@@ -42,13 +42,13 @@ pub struct Args {
     #[arg(long, value_parser = parse_filter)]
     filter: Option<Filter>,
     /// What filter taps read beyond the image.
-    #[arg(long, value_enum, default_value_t = EdgeArg::Clamp)]
+    #[arg(long, value_enum, default_value_t = Edge::default().into())]
     edge: EdgeArg,
     /// Filter linear light (physically right) or the stored sRGB values.
-    #[arg(long, value_enum, default_value_t = ColorspaceArg::Linear)]
+    #[arg(long, value_enum, default_value_t = Colorspace::default().into())]
     colorspace: ColorspaceArg,
     /// Arithmetic for 8-bit grey and RGB images (others always use f32).
-    #[arg(long, value_enum, default_value_t = PrecisionArg::Fixed)]
+    #[arg(long, value_enum, default_value_t = Precision::default().into())]
     precision: PrecisionArg,
     #[command(flatten)]
     input_options: InputOptions,
@@ -95,6 +95,75 @@ pub enum PrecisionArg {
     Float,
 }
 
+impl From<Fit> for FitArg {
+    fn from(f: Fit) -> FitArg {
+        match f {
+            Fit::Contain => FitArg::Contain,
+            Fit::Cover => FitArg::Cover,
+            Fit::Fill => FitArg::Fill,
+        }
+    }
+}
+
+impl From<FitArg> for Fit {
+    fn from(f: FitArg) -> Fit {
+        match f {
+            FitArg::Contain => Fit::Contain,
+            FitArg::Cover => Fit::Cover,
+            FitArg::Fill => Fit::Fill,
+        }
+    }
+}
+
+impl From<Edge> for EdgeArg {
+    fn from(e: Edge) -> EdgeArg {
+        match e {
+            Edge::Clamp => EdgeArg::Clamp,
+            Edge::Reflect => EdgeArg::Reflect,
+            Edge::Wrap => EdgeArg::Wrap,
+            Edge::Transparent => EdgeArg::Transparent,
+        }
+    }
+}
+
+impl From<EdgeArg> for Edge {
+    fn from(e: EdgeArg) -> Edge {
+        match e {
+            EdgeArg::Clamp => Edge::Clamp,
+            EdgeArg::Reflect => Edge::Reflect,
+            EdgeArg::Wrap => Edge::Wrap,
+            EdgeArg::Transparent => Edge::Transparent,
+        }
+    }
+}
+
+impl From<Colorspace> for ColorspaceArg {
+    fn from(c: Colorspace) -> ColorspaceArg {
+        match c {
+            Colorspace::Linear => ColorspaceArg::Linear,
+            Colorspace::Srgb => ColorspaceArg::Srgb,
+        }
+    }
+}
+
+impl From<ColorspaceArg> for Colorspace {
+    fn from(c: ColorspaceArg) -> Colorspace {
+        match c {
+            ColorspaceArg::Linear => Colorspace::Linear,
+            ColorspaceArg::Srgb => Colorspace::Srgb,
+        }
+    }
+}
+
+impl From<Precision> for PrecisionArg {
+    fn from(p: Precision) -> PrecisionArg {
+        match p {
+            Precision::Fixed => PrecisionArg::Fixed,
+            Precision::Float => PrecisionArg::Float,
+        }
+    }
+}
+
 impl From<PrecisionArg> for Precision {
     fn from(p: PrecisionArg) -> Precision {
         match p {
@@ -124,11 +193,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     if args.fit.is_some() && !matches!(spec, SizeSpec::Box { .. }) {
         anyhow::bail!("--fit applies to a box: give both --width and --height, or --size WxH");
     }
-    let fit = match args.fit.unwrap_or(FitArg::Contain) {
-        FitArg::Contain => Fit::Contain,
-        FitArg::Cover => Fit::Cover,
-        FitArg::Fill => Fit::Fill,
-    };
+    let fit = args.fit.map_or(Fit::default(), Fit::from);
     let img = args.input_options.read(&args.input)?;
     let target = resample::target(
         (img.width(), img.height()),
@@ -141,16 +206,8 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         height: target.height,
         source: target.source,
         filter: args.filter,
-        edge: match args.edge {
-            EdgeArg::Clamp => Edge::Clamp,
-            EdgeArg::Reflect => Edge::Reflect,
-            EdgeArg::Wrap => Edge::Wrap,
-            EdgeArg::Transparent => Edge::Transparent,
-        },
-        colorspace: match args.colorspace {
-            ColorspaceArg::Linear => Colorspace::Linear,
-            ColorspaceArg::Srgb => Colorspace::Srgb,
-        },
+        edge: args.edge.into(),
+        colorspace: args.colorspace.into(),
         precision: args.precision.into(),
     };
     let out = resample::resize(&img, &opts)?;

@@ -3,7 +3,7 @@
 use std::process::ExitCode;
 
 use clap::ArgGroup;
-use toolkit::resample::{self, Background, Canvas, Colorspace, Filter, RotateOptions};
+use toolkit::resample::{self, Background, Canvas, Colorspace, Filter, Precision, RotateOptions};
 
 use super::common::{InputOptions, OutputOptions};
 use super::filters::parse_filter;
@@ -40,11 +40,11 @@ pub struct Args {
     #[arg(long, value_parser = parse_filter)]
     filter: Option<Filter>,
     /// Filter linear light (`linear`, physically right) or the stored sRGB values (`srgb`).
-    #[arg(long, value_name = "SPACE", default_value = "linear", value_parser = parse_colorspace)]
+    #[arg(long, value_name = "SPACE", default_value = Colorspace::default().name(), value_parser = parse_colorspace)]
     colorspace: Colorspace,
     /// Arithmetic for 8-bit grey and RGB images onto an opaque background (others always use
     /// f32).
-    #[arg(long, value_enum, default_value_t = PrecisionArg::Fixed)]
+    #[arg(long, value_enum, default_value_t = Precision::default().into())]
     precision: PrecisionArg,
     #[command(flatten)]
     input_options: InputOptions,
@@ -58,13 +58,8 @@ fn parse_background(s: &str) -> Result<Background, String> {
 
 /// `linear` or `srgb`, for every subcommand that filters.
 pub fn parse_colorspace(s: &str) -> Result<Colorspace, String> {
-    match s {
-        "linear" => Ok(Colorspace::Linear),
-        "srgb" => Ok(Colorspace::Srgb),
-        _ => Err(format!(
-            "unknown colour space '{s}': expected linear or srgb"
-        )),
-    }
+    Colorspace::from_name(s)
+        .ok_or_else(|| format!("unknown colour space '{s}': expected linear or srgb"))
 }
 
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {

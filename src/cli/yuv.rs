@@ -25,7 +25,7 @@ pub struct InvertArgs {
     #[arg(
         long,
         value_name = "VALUE",
-        default_value_t = 0.5,
+        default_value_t = InvertOptions::LECTURE_LUMA,
         conflicts_with = "keep_luma"
     )]
     luma: f64,
@@ -33,10 +33,10 @@ pub struct InvertArgs {
     #[arg(long)]
     keep_luma: bool,
     /// Y'UV matrix pair: the lecture's rounded coefficients or an exact pair.
-    #[arg(long, value_enum, default_value_t = MatrixArg::Lecture)]
+    #[arg(long, value_enum, default_value_t = InvertOptions::default().matrix.into())]
     matrix: MatrixArg,
     /// How out-of-range colours come back into [0, 1].
-    #[arg(long, value_enum, default_value_t = ClampArg::Clip)]
+    #[arg(long, value_enum, default_value_t = InvertOptions::default().clamp.into())]
     clamp: ClampArg,
     /// Truncate like the lecture's C (`p.r = r*255`), bit for bit, instead of rounding.
     #[arg(long)]
@@ -71,6 +71,44 @@ enum ClampArg {
     PreserveHue,
 }
 
+impl From<Matrix> for MatrixArg {
+    fn from(m: Matrix) -> MatrixArg {
+        match m {
+            Matrix::Lecture => MatrixArg::Lecture,
+            Matrix::Bt601 => MatrixArg::Bt601,
+            Matrix::Bt709 => MatrixArg::Bt709,
+        }
+    }
+}
+
+impl From<MatrixArg> for Matrix {
+    fn from(m: MatrixArg) -> Matrix {
+        match m {
+            MatrixArg::Lecture => Matrix::Lecture,
+            MatrixArg::Bt601 => Matrix::Bt601,
+            MatrixArg::Bt709 => Matrix::Bt709,
+        }
+    }
+}
+
+impl From<ClampMode> for ClampArg {
+    fn from(c: ClampMode) -> ClampArg {
+        match c {
+            ClampMode::Clip => ClampArg::Clip,
+            ClampMode::PreserveHue => ClampArg::PreserveHue,
+        }
+    }
+}
+
+impl From<ClampArg> for ClampMode {
+    fn from(c: ClampArg) -> ClampMode {
+        match c {
+            ClampArg::Clip => ClampMode::Clip,
+            ClampArg::PreserveHue => ClampMode::PreserveHue,
+        }
+    }
+}
+
 /// The size of the built-in demo input.
 const DEMO_SIZE: u32 = 512;
 /// Where the demo writes.
@@ -86,20 +124,13 @@ struct Report<'a> {
 
 pub fn run_invert(args: InvertArgs) -> anyhow::Result<ExitCode> {
     let options = InvertOptions {
-        matrix: match args.matrix {
-            MatrixArg::Lecture => Matrix::Lecture,
-            MatrixArg::Bt601 => Matrix::Bt601,
-            MatrixArg::Bt709 => Matrix::Bt709,
-        },
+        matrix: args.matrix.into(),
         luma: if args.keep_luma {
             LumaMode::Keep
         } else {
             LumaMode::Set(args.luma)
         },
-        clamp: match args.clamp {
-            ClampArg::Clip => ClampMode::Clip,
-            ClampArg::PreserveHue => ClampMode::PreserveHue,
-        },
+        clamp: args.clamp.into(),
         quantize: if args.truncate {
             Quantize::Truncate
         } else {

@@ -8,6 +8,7 @@ use std::borrow::Cow;
 use image::{DynamicImage, RgbImage, RgbaImage};
 
 use super::error::DitherError;
+use crate::io::OutputFormat;
 
 /// Pixels as indices into a palette of RGBA colours (alpha 0 or 255).
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -28,6 +29,18 @@ pub enum IndexedFormat {
 }
 
 impl IndexedFormat {
+    /// How an image of `entries` palette entries is written as `format`: GIF always indexed (it
+    /// holds at most 256 entries, more is an error of [`IndexedImage::encode`]), PNG indexed up
+    /// to 256 entries; `None` where the pixels go out as plain RGB(A) (a PNG of more entries,
+    /// and every other format).
+    pub fn for_output(format: OutputFormat, entries: usize) -> Option<IndexedFormat> {
+        match format {
+            OutputFormat::Gif => Some(IndexedFormat::Gif),
+            OutputFormat::Png if entries <= 256 => Some(IndexedFormat::Png),
+            _ => None,
+        }
+    }
+
     fn name(self) -> &'static str {
         match self {
             IndexedFormat::Png => "PNG",
@@ -77,6 +90,12 @@ impl IndexedImage {
     /// Row-major palette indices.
     pub fn indices(&self) -> &[u16] {
         &self.indices
+    }
+
+    /// The indexed encoding this image takes as `format`, if any
+    /// ([`IndexedFormat::for_output`]).
+    pub fn indexed_format(&self, format: OutputFormat) -> Option<IndexedFormat> {
+        IndexedFormat::for_output(format, self.palette.len())
     }
 
     /// How many pixels use each palette entry.

@@ -26,6 +26,7 @@ pub mod matrix_json;
 pub mod nearest;
 pub mod oklab;
 pub mod ordered;
+pub mod palette_out;
 pub mod palettes;
 pub mod riemersma;
 pub mod space;
@@ -41,11 +42,17 @@ pub use kernel::Kernel;
 pub use matrix::ErrorDiffusion;
 pub use nearest::NearestSearch;
 pub use ordered::ThresholdMap;
+pub use palette_out::PaletteFormat;
 pub use palettes::Palette;
 pub use space::{Colorspace, Distance, Space, Working};
 
+use matrix::Matrix;
 use ordered::Thresholds;
 use space::TRANSPARENT;
+
+/// How many colours are generated when neither a palette nor a count is given: what a GIF
+/// holds.
+pub const DEFAULT_COLORS: usize = 256;
 
 /// How each pixel's palette index is chosen.
 #[derive(Debug, Clone, PartialEq)]
@@ -114,6 +121,17 @@ impl Method {
                 })
             }
         })
+    }
+}
+
+impl From<Matrix> for Method {
+    /// A `--matrix` file's method: error diffusion by its kernel, or ordered dithering by its
+    /// threshold map.
+    fn from(matrix: Matrix) -> Method {
+        match matrix {
+            Matrix::Diffusion(kernel) => Method::Diffusion(kernel),
+            Matrix::Threshold(map) => Method::Ordered(map),
+        }
     }
 }
 

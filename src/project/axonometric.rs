@@ -1,7 +1,7 @@
 //! Axonometric views: orthographic projections whose plane is tilted against all three world
 //! axes (the lecture's "projection plane perpendicular to projection direction but not parallel
 //! to coordinate planes"). They differ only in the view direction, so they are orthographic
-//! [`Camera`](super::Camera)s oriented by two angles; the world's +y is up.
+//! [`Camera`](super::camera::Camera)s oriented by two angles; the world's +y is up.
 
 use glam::DVec3;
 
@@ -48,6 +48,13 @@ impl Axonometric {
 
     /// The elevation of the 1 : 1 : ½ dimetric view, arcsin(1/3) in degrees.
     pub const DIMETRIC_ELEVATION_DEG: f64 = 19.471_220_634_490_69;
+
+    /// The azimuth of the trimetric view when none is chosen (`toolkit project`, the sheet of
+    /// classical views), in degrees.
+    pub const TRIMETRIC_AZIMUTH_DEG: f64 = 30.0;
+
+    /// The elevation of the trimetric view when none is chosen, in degrees.
+    pub const TRIMETRIC_ELEVATION_DEG: f64 = 25.0;
 
     /// Any two angles (a trimetric view unless they happen to make two axes equal).
     pub fn trimetric(azimuth_deg: f64, elevation_deg: f64) -> Result<Axonometric, CameraError> {

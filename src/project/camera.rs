@@ -120,6 +120,13 @@ pub enum Projection {
 }
 
 impl Projection {
+    /// The oblique projections' usual receding direction (degrees, up and right): cavalier and
+    /// cabinet alike.
+    pub const OBLIQUE_ANGLE_DEG: f64 = 45.0;
+
+    /// The oblique depth scale when none is chosen: cabinet (cavalier is 1).
+    pub const CABINET_DEPTH_SCALE: f64 = 0.5;
+
     /// A normal (unshifted) perspective projection.
     pub fn perspective(fov: FieldOfView) -> Projection {
         Projection::Perspective {
@@ -147,6 +154,17 @@ pub struct CameraSpec {
     pub width: u32,
     /// Image height in pixels (ny).
     pub height: u32,
+}
+
+impl CameraSpec {
+    /// The viewpoint when none is chosen: the origin.
+    pub const DEFAULT_EYE: DVec3 = DVec3::ZERO;
+
+    /// The up hint when none is chosen: +y.
+    pub const DEFAULT_UP: DVec3 = DVec3::Y;
+
+    /// The image size in pixels when none is chosen (width, height).
+    pub const DEFAULT_SIZE: (u32, u32) = (640, 480);
 }
 
 /// How rays leave the image plane.

@@ -278,7 +278,7 @@ pub fn classical_views(
             size: extent.size * (1.0 + 0.5 * depth_scale),
             ..extent
         },
-        angle_deg: 45.0,
+        angle_deg: Projection::OBLIQUE_ANGLE_DEG,
         depth_scale,
     };
     let ortho = Projection::Orthographic { extent };
@@ -294,13 +294,20 @@ pub fn classical_views(
         perspective(c + above, None)?,
         parallel(-DVec3::Z, ortho)?,
         parallel(-DVec3::Z, oblique(1.0))?,
-        parallel(-DVec3::Z, oblique(0.5))?,
+        parallel(-DVec3::Z, oblique(Projection::CABINET_DEPTH_SCALE))?,
         parallel(Axonometric::isometric().view_dir(), ortho)?,
         parallel(
             Axonometric::dimetric(Axonometric::DIMETRIC_ELEVATION_DEG)?.view_dir(),
             ortho,
         )?,
-        parallel(Axonometric::trimetric(30.0, 25.0)?.view_dir(), ortho)?,
+        parallel(
+            Axonometric::trimetric(
+                Axonometric::TRIMETRIC_AZIMUTH_DEG,
+                Axonometric::TRIMETRIC_ELEVATION_DEG,
+            )?
+            .view_dir(),
+            ortho,
+        )?,
     ])
 }
 

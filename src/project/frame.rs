@@ -26,6 +26,17 @@ pub enum Handedness {
     Course,
 }
 
+impl Handedness {
+    /// The view direction when none is chosen: −z for the lecture's frame (looking into the
+    /// screen), +z for the course scene files' default camera.
+    pub fn default_view_dir(self) -> DVec3 {
+        match self {
+            Handedness::Right => -DVec3::Z,
+            Handedness::Course => DVec3::Z,
+        }
+    }
+}
+
 /// An orthonormal camera frame: `u` image right, `v` image up, `w` towards the viewer.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Frame {

@@ -34,7 +34,7 @@ pub use lens::{
     Magnification, SENSORS, Sensor, SensorError, equivalent_focal_mm, focal_mm_for_fov, fov_deg,
     magnification,
 };
-pub use points::{PointsError, parse_points, parse_vec3};
+pub use points::{PointError, PointsError, parse_points, parse_vec3};
 pub use units::{UnitError, parse_angle_deg, parse_length_mm};
 pub use window::{Axis, Extent, FieldOfView, Window, full_deg_from_tan_half, tan_half_deg};
 pub use wire::{BUILT_IN, WireError, Wireframe};

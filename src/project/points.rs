@@ -3,9 +3,33 @@
 
 use glam::DVec3;
 
+/// What is wrong with the text of a point.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum PointError {
+    /// A line of a point list with other than three fields.
+    #[error("expected 3 coordinates x,y,z, found {found}")]
+    Count {
+        /// How many fields the line has.
+        found: usize,
+    },
+    /// A field of a point list that is not a finite number.
+    #[error("expected a finite number, found '{field}'")]
+    NotFinite {
+        /// The field as written.
+        field: String,
+    },
+    /// An `x,y,z` argument that is not three finite numbers.
+    #[error("invalid point '{text}': expected three finite numbers x,y,z, like 1,2.5,-3")]
+    Argument {
+        /// The argument as given.
+        text: String,
+    },
+}
+
 /// A line of a point list that is not a point.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{source_name}:{line}:{column}: {message}")]
+#[error("{source_name}:{line}:{column}: {problem}")]
 pub struct PointsError {
     /// The file (or `<stdin>`).
     pub source_name: String,
@@ -13,8 +37,8 @@ pub struct PointsError {
     pub line: usize,
     /// 1-based column (in characters) of the offending field.
     pub column: usize,
-    /// What was expected.
-    pub message: String,
+    /// What is wrong there.
+    pub problem: PointError,
 }
 
 /// Parse `text` (named `source_name` in errors) into points.
@@ -26,11 +50,11 @@ pub fn parse_points(text: &str, source_name: &str) -> Result<Vec<DVec3>, PointsE
             continue;
         }
         let fields = fields(line);
-        let err = |column: usize, message: String| PointsError {
+        let err = |column: usize, problem: PointError| PointsError {
             source_name: source_name.to_string(),
             line: n + 1,
             column,
-            message,
+            problem,
         };
         // A header: the first non-blank line, whose first field is not a number.
         if points.is_empty()
@@ -47,7 +71,9 @@ pub fn parse_points(text: &str, source_name: &str) -> Result<Vec<DVec3>, PointsE
         if fields.len() != 3 {
             return Err(err(
                 fields.get(3).map_or(line.len() + 1, |(c, _)| *c),
-                format!("expected 3 coordinates x,y,z, found {}", fields.len()),
+                PointError::Count {
+                    found: fields.len(),
+                },
             ));
         }
         let mut xyz = [0.0; 3];
@@ -56,7 +82,14 @@ pub fn parse_points(text: &str, source_name: &str) -> Result<Vec<DVec3>, PointsE
                 .parse::<f64>()
                 .ok()
                 .filter(|v| v.is_finite())
-                .ok_or_else(|| err(*col, format!("expected a finite number, found '{f}'")))?;
+                .ok_or_else(|| {
+                    err(
+                        *col,
+                        PointError::NotFinite {
+                            field: f.to_string(),
+                        },
+                    )
+                })?;
         }
         points.push(DVec3::from_array(xyz));
     }
@@ -91,9 +124,10 @@ fn fields(line: &str) -> Vec<(usize, &str)> {
 }
 
 /// Parse one `x,y,z` argument.
-pub fn parse_vec3(text: &str) -> Result<DVec3, String> {
-    let bad =
-        || format!("invalid point '{text}': expected three finite numbers x,y,z, like 1,2.5,-3");
+pub fn parse_vec3(text: &str) -> Result<DVec3, PointError> {
+    let bad = || PointError::Argument {
+        text: text.to_string(),
+    };
     let parts: Vec<f64> = text
         .split(',')
         .map(|s| s.trim().parse::<f64>().ok().filter(|v| v.is_finite()))

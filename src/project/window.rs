@@ -45,6 +45,11 @@ pub enum FieldOfView {
     },
 }
 
+impl FieldOfView {
+    /// The full field of view when none is chosen, in degrees (across the chosen axis).
+    pub const DEFAULT_FULL_DEG: f64 = 60.0;
+}
+
 /// The size of a parallel projection's view volume, across one axis, in world units.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Extent {
@@ -52,6 +57,11 @@ pub struct Extent {
     pub axis: Axis,
     /// Its length in world units.
     pub size: f64,
+}
+
+impl Extent {
+    /// The view volume's size when none is chosen, in world units: −1 to 1 across the axis.
+    pub const DEFAULT_SIZE: f64 = 2.0;
 }
 
 /// The image rectangle in image-plane coordinates (the lecture's l, r, b, t): `u` runs from

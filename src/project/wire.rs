@@ -16,7 +16,8 @@ pub struct Wireframe {
     pub edges: Vec<[usize; 2]>,
 }
 
-/// An OBJ file that could not be read as a wireframe.
+/// An object that could not be read as a wireframe: an unknown name, or an OBJ file that does
+/// not hold one.
 #[derive(Debug, thiserror::Error)]
 pub enum WireError {
     /// tobj refused the file (it does not report line numbers).
@@ -41,6 +42,21 @@ pub enum WireError {
         /// 1-based vertex number in the file's mesh order.
         index: usize,
     },
+    /// Neither a built-in name nor (by its `.obj` extension or by existing) a file.
+    #[error(
+        "unknown object '{name}': expected {} or an OBJ file",
+        built_in_names()
+    )]
+    Unknown {
+        /// The name given.
+        name: String,
+    },
+}
+
+/// The built-in names, comma-separated, for messages.
+fn built_in_names() -> String {
+    let names: Vec<_> = BUILT_IN.iter().map(|(n, _)| *n).collect();
+    names.join(", ")
 }
 
 /// The built-in objects: name and one-line description.
@@ -57,6 +73,20 @@ pub const BUILT_IN: &[(&str, &str)] = &[
 ];
 
 impl Wireframe {
+    /// The object `spec` names: a built-in name ([`BUILT_IN`]), else an OBJ file (a path ending
+    /// in `.obj`, any case, or any existing file).
+    pub fn resolve(spec: &str) -> Result<Wireframe, WireError> {
+        if let Some(w) = Wireframe::built_in(spec) {
+            return Ok(w);
+        }
+        if spec.to_ascii_lowercase().ends_with(".obj") || Path::new(spec).exists() {
+            return Wireframe::from_obj(Path::new(spec));
+        }
+        Err(WireError::Unknown {
+            name: spec.to_string(),
+        })
+    }
+
     /// A built-in object by name ([`BUILT_IN`]).
     pub fn built_in(name: &str) -> Option<Wireframe> {
         match name {

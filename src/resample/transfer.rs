@@ -29,6 +29,24 @@ pub enum Colorspace {
     Srgb,
 }
 
+impl Colorspace {
+    /// Both spaces, in documentation order.
+    pub const ALL: [Colorspace; 2] = [Colorspace::Linear, Colorspace::Srgb];
+
+    /// The command-line name: `linear` or `srgb`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Colorspace::Linear => "linear",
+            Colorspace::Srgb => "srgb",
+        }
+    }
+
+    /// The space a command-line name stands for.
+    pub fn from_name(name: &str) -> Option<Colorspace> {
+        Colorspace::ALL.into_iter().find(|c| c.name() == name)
+    }
+}
+
 /// The conversions between one stored sample type `S` and the working f32 values, a row at a
 /// time (so each codec's loop is compiled for its own tables).
 pub(crate) trait Codec<S>: Sync {

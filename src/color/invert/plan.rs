@@ -50,12 +50,17 @@ pub struct InvertOptions {
     pub quantize: Quantize,
 }
 
+impl InvertOptions {
+    /// The Y the lecture sets every pixel to.
+    pub const LECTURE_LUMA: f64 = 0.5;
+}
+
 impl Default for InvertOptions {
     /// The lecture: its matrices, Y = 0.5, per-channel clamp; rounded to nearest.
     fn default() -> Self {
         InvertOptions {
             matrix: Matrix::Lecture,
-            luma: LumaMode::Set(0.5),
+            luma: LumaMode::Set(InvertOptions::LECTURE_LUMA),
             clamp: ClampMode::Clip,
             quantize: Quantize::Round,
         }
