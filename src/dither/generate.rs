@@ -1,6 +1,6 @@
-//! Palette generation from an image (`--colors N`): median cut in Oklab, then k-means refinement, both on a
-//! histogram of the image, so the cost after one pass over the pixels does not depend on the
-//! image size.
+//! Palette generation from an image (`--colors N`): median cut in Oklab, then k-means
+//! refinement, both on a histogram of the image, so the cost after one pass over the pixels does
+//! not depend on the image size.
 //!
 //! 1. If the image has at most N distinct colours, those are the palette: the image is then
 //!    reproduced exactly.

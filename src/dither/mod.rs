@@ -4,13 +4,18 @@
 //! The data path: the image is loaded into the working space ([`space`]: linear light by
 //! default), the palette is given ([`palettes`], [`builtin`]) or generated from the image
 //! ([`generate`]), a [`NearestSearch`] grid is built for it ([`nearest`]), and one method
-//! chooses an index per pixel: [`diffusion`] kernels, [`ordered`] threshold maps (Bayer,
+//! chooses an index per pixel: [`diffusion`] of [`kernel`]s, [`ordered`] threshold maps (Bayer,
 //! [`bluenoise`], halftones, `--matrix` files in the [`matrix`] format), random or plain
 //! threshold, or [`riemersma`]'s Hilbert curve. The result is an [`IndexedImage`] ([`indexed`]),
-//! which encodes as a palette PNG or GIF.
+//! which encodes as a palette PNG or GIF where the output format allows
+//! ([`IndexedFormat::for_output`]); the palette itself can be written by [`palette_out`].
 //!
 //! Pixels whose alpha is below the threshold become one transparent palette entry (index 0);
 //! they take no part in error diffusion.
+//!
+//! Names: `palettes`, not `palette`, so the module never shadows the `palette` colour crate;
+//! `generate` for palette generation (median cut and k-means), told apart from
+//! `resample`'s float-to-integer `rounding`.
 
 mod avx512;
 pub mod bluenoise;

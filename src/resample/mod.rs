@@ -14,6 +14,10 @@
 //!   separable two-pass resizing in linear light with premultiplied alpha.
 //! * [`target`] (`size.rs`): the output size from a width, a height, a box with a [`Fit`], or a
 //!   scale.
+//! * `fixed/`: the fixed-point kernels (14-bit samples and weights, AVX-512 where the CPU has
+//!   it): `resize`'s fixed-point path, and the footprint loop of `rotate`'s fixed-point warp
+//!   (`rotate/warp_fixed.rs`, beside the f32 `rotate/warp.rs` and its sampler
+//!   `rotate/footprint_f32.rs`; the fixed-point one is `fixed/footprint_i16.rs`).
 //!
 //! Conventions shared by all of them: pixel `i` covers `[i, i + 1)` with its centre at `i + 0.5`;
 //! kernels are functions of the distance in source pixels; shrinking stretches the kernel by the

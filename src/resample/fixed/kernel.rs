@@ -11,7 +11,7 @@
 //! * [`Vertical`]: `out[x] = Σ w_k · row_k[x]`, rounded: contiguous runs of rows, of working
 //!   samples or (stored sRGB values) of the stored levels themselves ([`Tap`]).
 //! * [`Horizontal`]: `out[o][c] = Σ w_k · src[first_o + k][c]`, rounded, for 1- and 3-channel
-//!   rows.
+//!   rows (its weight registers are built in `table.rs`, which the vector form reads too).
 //!
 //! Rounding is half up, `(Σ + 2^13) >> 14`, saturated to `i16` (what the vector pack does).
 

@@ -15,6 +15,12 @@
 //! working values are `level · 64`, a shift folded into the rounding): the 48 MiB of a 4096²
 //! RGB source are read once from memory and never decoded or copied, as `fast_image_resize`
 //! does; in linear light they are decoded once into the ring.
+//!
+//! The files import one way, lowest first: `table.rs` (the integer weights, the sample scales
+//! and the layouts both forms of a loop read), `avx512.rs` (the vector forms), `kernel.rs` (the
+//! portable loops and the choice between the two), `codec.rs` (the 8-bit conversions); and for
+//! `rotate`'s footprint the same three levels, `patch.rs`, `avx512_footprint.rs`,
+//! `footprint_i16.rs`.
 
 mod avx512;
 mod avx512_footprint;

@@ -1,4 +1,6 @@
-//! The fixed-point forms of the weight tables and of the sample conversions.
+//! The fixed-point forms of the weight tables (per axis, and laid out in registers for the
+//! horizontal pass) and the sample scales, with the layouts the portable and the vector loops
+//! both read: this file is under `avx512.rs`, which is under `kernel.rs`.
 //!
 //! **Weights.** Each output's f32 weights (which sum to exactly 1, see [`super::super::weights`])
 //! become integers summing to exactly `2^14` ([`ONE`]) by the same largest-remainder rule, so a
@@ -8,10 +10,11 @@
 //! **Samples.** Both colour spaces map the 256 stored levels onto `i16` values where 1.0 is about
 //! `2^14`, leaving a factor of two of headroom for the ringing of the sharp kernels between the
 //! passes: the stored sRGB values as `level · 64` (exact, 255 → 16320), linear light as
-//! `round(linear · 2^14)` (every level distinct: level 1 is 5, level 2 is 10). Encoding is one
-//! table over the clamped range: `(v + 32) >> 6` for stored values, and for linear light the
-//! nearest sRGB level of `v / 2^14` computed in f64 from `palette`'s curve, so every level comes
-//! back unchanged after decoding (tested for all 256).
+//! `round(linear · 2^14)` (every level distinct: level 1 is 5, level 2 is 10); [`DecodeTable`]
+//! holds the map. Encoding back (`codec.rs`) is one table over the clamped range: `(v + 32) >> 6`
+//! for stored values, and for linear light the nearest sRGB level of `v / 2^14` computed in f64
+//! from `palette`'s curve, so every level comes back unchanged after decoding (tested for all
+//! 256).
 
 use std::collections::HashMap;
 use std::ops::Range;
