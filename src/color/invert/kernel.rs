@@ -359,8 +359,8 @@ fn grey_levels<T: Sample, const N: usize>(
 
 #[cfg(test)]
 mod tests {
-    use super::super::plan::LumaMode;
     use super::*;
+    use crate::color::invert::plan::LumaMode;
     use crate::color::yuv::Matrix;
     use rand::{Rng, SeedableRng};
 

@@ -95,8 +95,8 @@ fn footprints_reference<const N: usize>(
 mod tests {
     use rand::{Rng, SeedableRng, rngs::StdRng};
 
-    use super::super::patch::READS;
     use super::*;
+    use crate::resample::fixed::patch::READS;
 
     /// Seeded values in `lo..hi`.
     fn values(n: usize, seed: u64, lo: i32, hi: i32) -> Vec<i32> {

@@ -192,10 +192,10 @@ impl<const C: usize> Horizontal<C> {
 
 #[cfg(test)]
 mod tests {
-    use super::super::table::{FixedAxis, SHAPES};
     use super::*;
     use crate::resample::edge::Edge;
     use crate::resample::filter::Filter;
+    use crate::resample::fixed::table::{FixedAxis, SHAPES};
     use crate::resample::weights::AxisWeights;
 
     /// Seeded samples over the whole working range, ringing included.

@@ -22,16 +22,19 @@ pub(crate) struct Pixels<'a> {
 
 impl<'a> Pixels<'a> {
     /// The patch of `pixels`, `width` of them per row.
+    #[inline]
     pub(crate) fn new(pixels: &'a [[i16; LANES]], width: usize) -> Pixels<'a> {
         Pixels { pixels, width }
     }
 
     /// The pixels.
+    #[inline]
     pub(crate) fn pixels(&self) -> &'a [[i16; LANES]] {
         self.pixels
     }
 
     /// Pixels per row.
+    #[inline]
     pub(crate) fn width(&self) -> usize {
         self.width
     }
@@ -55,6 +58,7 @@ pub(crate) const OUTSIDE: &str =
 
 /// Whether every `N`-tap footprint at `spots` reads inside `patch` and every phase is a row of
 /// `table`.
+#[inline]
 pub(crate) fn fits<const N: usize>(patch: Pixels<'_>, table: &[Weights], spots: &[Spot]) -> bool {
     let reach = (N - 1) * patch.width + READS;
     spots.iter().all(|s| {
