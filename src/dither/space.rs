@@ -2,7 +2,7 @@
 //! light by default, so a dithered area emits the light of the original) and where "nearest" is
 //! judged (the *distance* space: Oklab by default, so the chosen colour is the one that looks
 //! closest). Also the image's pixels loaded into the working space, with a transparency mask,
-//! and the index every method writes for a masked pixel ([`TRANSPARENT`]).
+//! and the index every method writes for a masked pixel (`TRANSPARENT`).
 
 use image::DynamicImage;
 use rayon::prelude::*;

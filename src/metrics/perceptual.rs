@@ -4,10 +4,11 @@
 //! Per-pixel metrics punish dithering for the very noise that makes it work: a 50 % checkerboard
 //! of black and white is, from a step back, the grey it stands for. So:
 //!
-//! 1. Both images go to linear light (8-bit through [`decode_table_u8`], 16-bit through
-//!    [`decode`], float samples are linear already). Alpha is composited over white in linear
-//!    light, so a pixel is compared as it looks on a page and a fully transparent pixel's hidden
-//!    colour does not count.
+//! 1. Both images go to linear light (8-bit through
+//!    [`decode_table_u8`](crate::color::srgb::decode_table_u8), 16-bit through
+//!    [`decode`](crate::color::srgb::decode), float samples are linear already). Alpha is
+//!    composited over white in linear light, so a pixel is compared as it looks on a page and a
+//!    fully transparent pixel's hidden colour does not count.
 //! 2. Each is blurred by a Gaussian of `sigma` pixels ([`blur`](super::blur), edge pixel repeated);
 //!    sigma 0 compares pixel by pixel. Blurring linear light averages what reaches the eye, which
 //!    blurring encoded values would not.

@@ -135,7 +135,8 @@ impl DecodeTable {
 /// samples from a group's first pixel. They are multiplied by zero weights.
 pub(crate) const PAD: usize = 32;
 
-/// Bytes after the last entry of an [`encode`] table: the vector form reads 4 bytes per entry.
+/// Bytes after the last entry of an encoding table (`kernel::encode`): the vector form reads 4
+/// bytes per entry.
 pub(crate) const ENCODE_PAD: usize = 3;
 
 /// The horizontal pass of one axis for `C`-channel rows (`C` = 1 or 3), its weights also laid
