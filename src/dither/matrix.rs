@@ -23,9 +23,11 @@
 //! the JSON form of the same two kinds ([`super::matrix_json`]).
 //!
 //! Import circle: this file and `matrix_json.rs` are the two syntaxes of one format. Both build
-//! the [`Matrix`] defined here, and [`parse_matrix`] here picks the syntax by the first character
-//! (the JSON tests compare the two forms through it), so each file needs the other; a third file
-//! holding only the type and the dispatch would leave the same pair depending on it both ways.
+//! the [`Matrix`] defined here, and [`parse_matrix`] here picks the syntax by the first
+//! character, so each file needs the other. Breaking it would put the type in a file below both
+//! parsers and the choice in one above both (four files for one format), and the JSON tests,
+//! which check the JSON form against the text form through `parse_matrix`, would still reach up
+//! to the choice.
 
 use super::error::{DitherError, tokens};
 use super::kernel::{Kernel, MAX_REACH, Tap};
