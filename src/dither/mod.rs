@@ -2,29 +2,37 @@
 //! resolution, with error diffusion, ordered and noise dithering.
 //!
 //! The data path: the image is loaded into the working space ([`space`]: linear light by
-//! default), the palette is given ([`palette`], [`builtin`]) or generated from the image
-//! ([`quantize`]), a [`NearestSearch`] grid is built for it ([`nearest`]), and one method
-//! chooses an index per pixel: [`diffusion`] kernels, [`ordered`] threshold maps (Bayer,
+//! default), the palette is given ([`palettes`], [`builtin`]) or generated from the image
+//! ([`generate`]), a [`NearestSearch`] grid is built for it ([`nearest`]), and one method
+//! chooses an index per pixel: [`diffusion`] of [`kernel`]s, [`ordered`] threshold maps (Bayer,
 //! [`bluenoise`], halftones, `--matrix` files in the [`matrix`] format), random or plain
 //! threshold, or [`riemersma`]'s Hilbert curve. The result is an [`IndexedImage`] ([`indexed`]),
-//! which encodes as a palette PNG or GIF.
+//! which encodes as a palette PNG or GIF where the output format allows
+//! ([`IndexedFormat::for_output`]); the palette itself can be written by [`palette_out`].
 //!
 //! Pixels whose alpha is below the threshold become one transparent palette entry (index 0);
 //! they take no part in error diffusion.
+//!
+//! Names: `palettes`, not `palette`, so the module never shadows the `palette` colour crate;
+//! `generate` for palette generation (median cut and k-means), told apart from
+//! `resample`'s float-to-integer `rounding`.
 
 mod avx512;
 pub mod bluenoise;
 pub mod builtin;
+mod carry;
 pub mod diffusion;
 pub mod error;
+pub mod generate;
 pub mod indexed;
+pub mod kernel;
 pub mod matrix;
 pub mod matrix_json;
 pub mod nearest;
 pub mod oklab;
 pub mod ordered;
-pub mod palette;
-pub mod quantize;
+pub mod palette_out;
+pub mod palettes;
 pub mod riemersma;
 pub mod space;
 pub mod swatch;
@@ -32,20 +40,24 @@ pub mod swatch;
 use image::DynamicImage;
 use rayon::prelude::*;
 
-pub use diffusion::{ErrorDiffusion, Kernel};
 pub use error::DitherError;
+pub use generate::Quantizer;
 pub use indexed::{IndexedFormat, IndexedImage};
+pub use kernel::Kernel;
+pub use matrix::ErrorDiffusion;
 pub use nearest::NearestSearch;
 pub use ordered::ThresholdMap;
-pub use palette::Palette;
-pub use quantize::Quantizer;
+pub use palette_out::PaletteFormat;
+pub use palettes::Palette;
 pub use space::{Colorspace, Distance, Space, Working};
 
+use matrix::Matrix;
 use ordered::Thresholds;
+use space::TRANSPARENT;
 
-/// The index methods write for a transparent pixel, before the palette gets its transparent
-/// entry.
-pub(crate) const TRANSPARENT: u16 = u16::MAX;
+/// How many colours are generated when neither a palette nor a count is given: what a GIF
+/// holds.
+pub const DEFAULT_COLORS: usize = 256;
 
 /// How each pixel's palette index is chosen.
 #[derive(Debug, Clone, PartialEq)]
@@ -117,6 +129,17 @@ impl Method {
     }
 }
 
+impl From<Matrix> for Method {
+    /// A `--matrix` file's method: error diffusion by its kernel, or ordered dithering by its
+    /// threshold map.
+    fn from(matrix: Matrix) -> Method {
+        match matrix {
+            Matrix::Diffusion(kernel) => Method::Diffusion(kernel),
+            Matrix::Threshold(map) => Method::Ordered(map),
+        }
+    }
+}
+
 /// How to dither.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DitherOptions {
@@ -179,7 +202,7 @@ pub fn dither(
             }
             // The transparent entry counts as one of the colours.
             let opaque_colors = colors - usize::from(work.opaque.is_some());
-            quantize::generate(img, work.opaque.as_deref(), opaque_colors, quantizer)?
+            generate::generate(img, work.opaque.as_deref(), opaque_colors, quantizer)?
         }
     };
     let indexed = dither_working(&work, &palette, opts);

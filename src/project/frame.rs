@@ -13,7 +13,7 @@
 
 use glam::DVec3;
 
-use super::CameraError;
+use super::error::CameraError;
 
 /// Which way the image's right-hand axis points relative to the forward direction and up hint.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -24,6 +24,17 @@ pub enum Handedness {
     /// The course scene format's frame: `right = normalize(up × forward)`; the default camera
     /// (eye at the origin looking along +z, +y up) shows +x on the image's right.
     Course,
+}
+
+impl Handedness {
+    /// The view direction when none is chosen: −z for the lecture's frame (looking into the
+    /// screen), +z for the course scene files' default camera.
+    pub fn default_view_dir(self) -> DVec3 {
+        match self {
+            Handedness::Right => -DVec3::Z,
+            Handedness::Course => DVec3::Z,
+        }
+    }
 }
 
 /// An orthonormal camera frame: `u` image right, `v` image up, `w` towards the viewer.

@@ -1,6 +1,6 @@
 //! How stored samples become the f32 values the filter works on, and back: sRGB decoding to
 //! linear light (or not, for `Colorspace::Srgb`), premultiplied alpha, and exact rounding to 8
-//! or 16 bits ([`super::quantize`]).
+//! or 16 bits ([`super::rounding`]).
 //!
 //! Decoding is a table per depth (256 or 65536 entries) built from `palette` through
 //! [`crate::color::srgb`]; encoding is the exact quantiser built from the same curve, so every 8-
@@ -14,7 +14,7 @@ use std::sync::OnceLock;
 
 use multiversion::multiversion;
 
-use super::quantize::{Quantizer, Quantizer8, Quantizer16, round_unit};
+use super::rounding::{Quantizer, Quantizer8, Quantizer16, round_unit};
 use crate::color::srgb;
 
 /// Which values the filter averages.
@@ -27,6 +27,24 @@ pub enum Colorspace {
     /// The stored (sRGB-encoded) values, as most resizers do: darkens fine bright detail (the
     /// checkerboard becomes 128).
     Srgb,
+}
+
+impl Colorspace {
+    /// Both spaces, in documentation order.
+    pub const ALL: [Colorspace; 2] = [Colorspace::Linear, Colorspace::Srgb];
+
+    /// The command-line name: `linear` or `srgb`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Colorspace::Linear => "linear",
+            Colorspace::Srgb => "srgb",
+        }
+    }
+
+    /// The space a command-line name stands for.
+    pub fn from_name(name: &str) -> Option<Colorspace> {
+        Colorspace::ALL.into_iter().find(|c| c.name() == name)
+    }
 }
 
 /// The conversions between one stored sample type `S` and the working f32 values, a row at a

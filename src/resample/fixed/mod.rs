@@ -15,11 +15,19 @@
 //! working values are `level · 64`, a shift folded into the rounding): the 48 MiB of a 4096²
 //! RGB source are read once from memory and never decoded or copied, as `fast_image_resize`
 //! does; in linear light they are decoded once into the ring.
+//!
+//! The files import one way, lowest first: `table.rs` (the integer weights, the sample scales
+//! and the layouts both forms of a loop read), `avx512.rs` (the vector forms), `kernel.rs` (the
+//! portable loops and the choice between the two), `codec.rs` (the 8-bit conversions); and for
+//! `rotate`'s footprint the same three levels, `patch.rs`, `avx512_footprint.rs`,
+//! `footprint_i16.rs`.
 
 mod avx512;
 mod avx512_footprint;
-pub(crate) mod footprint;
+mod codec;
+pub(crate) mod footprint_i16;
 mod kernel;
+pub(crate) mod patch;
 mod table;
 
 use rayon::prelude::*;
@@ -28,10 +36,11 @@ use super::pipeline::{Passes, task_rows};
 use super::ring::Ring;
 use super::transfer::Colorspace;
 use super::weights::AxisWeights;
+pub(crate) use codec::Codec8;
+use kernel::Vertical;
 pub(crate) use kernel::decode;
-use kernel::{Horizontal, PAD, Vertical};
-use table::FixedAxis;
-pub(crate) use table::{Codec8, ONE, quantize};
+use table::{FixedAxis, Horizontal, PAD};
+pub(crate) use table::{ONE, quantize};
 
 /// The most taps an output may have for the fixed-point path. Each weight is within `2^-14`
 /// of its exact value, so an output's error is at most `taps · 2^-14` of full scale: 64 taps

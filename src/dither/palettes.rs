@@ -4,6 +4,9 @@
 //!
 //! Writing a palette back out (`.gpl`, hex text) lives here too, so what `--palette-out` writes
 //! is exactly what `--palette` reads.
+//!
+//! Named `palettes`, not `palette`, so that inside `dither` the name never shadows the `palette`
+//! colour crate.
 
 use std::collections::HashSet;
 use std::path::Path;
@@ -141,6 +144,13 @@ impl Palette {
     /// The palette as `#rrggbb` lines.
     pub fn to_hex_lines(&self) -> String {
         self.colors.iter().map(|c| hex(c) + "\n").collect()
+    }
+}
+
+impl Builtin {
+    /// Its colours as a [`Palette`].
+    pub fn palette(&self) -> Palette {
+        Palette::new(self.name, self.rgb()).expect("built-in palettes are valid")
     }
 }
 
