@@ -65,11 +65,6 @@ impl<'l, 'a> Args<'l, 'a> {
         )
     }
 
-    /// The index of the next argument (for [`Args::reject`] after reading it).
-    pub fn next_index(&self) -> usize {
-        self.next
-    }
-
     /// An error at the words `first..self.next`: they are not `expected` (a description that the
     /// parameter names follow).
     pub fn reject(&self, first: usize, expected: &str) -> ParseError {
@@ -158,6 +153,24 @@ impl<'l, 'a> Args<'l, 'a> {
         match word.parse::<u64>() {
             Ok(v) if (min..=max).contains(&v) => Ok(v),
             _ if max == u64::MAX => Err(self.bad(index, &format!("{kind} >= {min}"), word)),
+            _ => Err(self.bad(index, &format!("{kind} from {min} to {max}"), word)),
+        }
+    }
+
+    /// [`Args::whole`], where a number past `max` is refused for the reason `why`.
+    pub fn whole_capped(
+        &mut self,
+        min: u64,
+        max: u64,
+        kind: &str,
+        why: &str,
+    ) -> Result<u64, ParseError> {
+        let (index, word) = self.take(kind)?;
+        match word.parse::<u64>() {
+            Ok(v) if (min..=max).contains(&v) => Ok(v),
+            Ok(v) if v > max => {
+                Err(self.bad(index, &format!("{kind} from {min} to {max} ({why})"), word))
+            }
             _ => Err(self.bad(index, &format!("{kind} from {min} to {max}"), word)),
         }
     }

@@ -44,6 +44,8 @@ pub(crate) struct Builder {
     /// The last colon-syntax line that set the camera's view or up vector: where an up vector
     /// parallel to the view is reported, once the whole file is read.
     camera_parts: Option<Position>,
+    /// The last `film_resolution` line: where an image too large to render is reported.
+    film_at: Option<Position>,
     file: Arc<str>,
 }
 
@@ -56,6 +58,7 @@ impl Builder {
             vertex_pool: Pool::default(),
             normal_pool: Pool::default(),
             camera_parts: None,
+            film_at: None,
             file,
         }
     }
@@ -96,6 +99,7 @@ impl Builder {
                 let side = |args: &mut Args| args.whole(1, u32::MAX.into(), "a pixel count");
                 scene.film.width = side(args)? as u32;
                 scene.film.height = side(args)? as u32;
+                self.film_at = Some(args.line_position());
             }
             Command::OutputImage => scene.output = args.word()?.to_string(),
             Command::MaxVertices => {
@@ -196,21 +200,22 @@ impl Builder {
                 });
             }
             Command::MaxDepth => {
-                let first = args.next_index();
-                let depth = args.whole(0, u64::MAX, "a bounce count")?;
-                if depth > u64::from(MAX_DEPTH_LIMIT) {
-                    return Err(args.reject(
-                        first,
-                        &format!(
-                            "a bounce count of at most {MAX_DEPTH_LIMIT} (each bounce is a ray per \
-                             pixel, doubling where a material both reflects and refracts)"
-                        ),
-                    ));
-                }
+                let depth = args.whole_capped(
+                    0,
+                    MAX_DEPTH_LIMIT.into(),
+                    "a bounce count",
+                    "each bounce is a ray per pixel, doubling where a material both reflects \
+                     and refracts",
+                )?;
                 scene.max_depth = depth as u32;
             }
         }
         Ok(None)
+    }
+
+    /// Where the film size was set (the last `film_resolution` line), if the file set it.
+    pub fn film_at(&self) -> Option<Position> {
+        self.film_at.clone()
     }
 
     /// The finished scene, after the checks that need the whole file.

@@ -53,6 +53,9 @@ pub struct Parsed {
     pub warnings: Vec<Warning>,
     /// The syntax the file was read in.
     pub syntax: Syntax,
+    /// Where the film size was set (the last `film_resolution` line), for messages about the
+    /// image's size; `None` when the file keeps the default.
+    pub film_at: Option<Position>,
 }
 
 /// Read the scene file at `path`. Bytes that are not UTF-8 (in comments, say) are replaced and
@@ -130,10 +133,12 @@ pub fn parse_str(text: &str, name: &str, options: Options) -> Result<Parsed, Par
             warn(extra)?;
         }
     }
+    let film_at = builder.film_at();
     Ok(Parsed {
         scene: builder.finish(syntax)?,
         warnings,
         syntax,
+        film_at,
     })
 }
 

@@ -423,7 +423,11 @@ fn errors_name_line_column_and_what_was_expected() {
         ),
         (
             "max_depth -1",
-            "t.scn:1:11: expected a bounce count from 0 to 4294967295 for n (argument 1 of `max_depth n`), found `-1`",
+            "t.scn:1:11: expected a bounce count from 0 to 64 for n (argument 1 of `max_depth n`), found `-1`",
+        ),
+        (
+            "max_depth 65",
+            "t.scn:1:11: expected a bounce count from 0 to 64 (each bounce is a ray per pixel, doubling where a material both reflects and refracts) for n (argument 1 of `max_depth n`), found `65`",
         ),
         (
             "output_image",
