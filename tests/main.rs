@@ -13,6 +13,7 @@ mod resize;
 mod rotate;
 mod tile;
 mod trace;
+mod trace_limits;
 mod tradeoff;
 mod util;
 mod yuv;

@@ -29,6 +29,10 @@ pub struct Args {
     /// No "wrote" line.
     #[arg(short, long)]
     quiet: bool,
+    /// Most pixels the full image may have; checked from the first part's placement before any
+    /// pixels are read.
+    #[arg(long, value_name = "N", default_value_t = io::DEFAULT_MAX_PIXELS)]
+    max_pixels: u64,
 }
 
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
@@ -36,7 +40,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         .parts
         .iter()
         .map(|path| {
-            let (placement, pixels) = part::read_part(path)?;
+            let (placement, pixels) = part::read_part(path, args.max_pixels)?;
             Ok(Part {
                 path: path.clone(),
                 placement,
@@ -44,7 +48,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             })
         })
         .collect::<anyhow::Result<Vec<Part>>>()?;
-    let merged = merge::merge(&parts, args.allow_missing)?;
+    let merged = merge::merge(&parts, args.allow_missing, args.max_pixels)?;
     let location = Location::parse(&args.output);
     let report = io::write_image(&merged.image, &location, None)?;
     for loss in &report.losses {

@@ -12,9 +12,9 @@ use toolkit::trace::camera::sampling::{MAX_SAMPLES, Sampling};
 use toolkit::trace::film::part::{self, Placement};
 use toolkit::trace::film::region::Region;
 use toolkit::trace::film::tiling::TileSpec;
-use toolkit::trace::parse::{self, Options};
+use toolkit::trace::parse::{self, Options, Position};
 use toolkit::trace::precision::Precision;
-use toolkit::trace::render::{self, RenderOptions, Rendered};
+use toolkit::trace::render::{self, RenderError, RenderOptions, Rendered};
 use toolkit::trace::{plan::Plan, scene::Scene, scene::demo};
 
 /// Arguments of `toolkit trace`.
@@ -67,6 +67,13 @@ pub struct Args {
     /// detail is far smaller than their extent; `toolkit tradeoff precision` measures both).
     #[arg(long, value_enum, default_value_t = PrecisionArg::F32)]
     precision: PrecisionArg,
+    /// Most pixels the image (or the --tile/--crop part) may have; checked before rendering.
+    #[arg(long, value_name = "N", default_value_t = io::DEFAULT_MAX_PIXELS)]
+    max_pixels: u64,
+    /// Most memory the BVH may need (by its worst-case bound, checked before it is built), e.g.
+    /// 32GiB [default: three quarters of this machine's memory]
+    #[arg(long, value_name = "BYTES", value_parser = io::parse_byte_count)]
+    max_memory: Option<u64>,
 }
 
 /// `--precision` values.
@@ -89,7 +96,7 @@ impl From<PrecisionArg> for Precision {
 
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let start = Instant::now();
-    let (scene, bytes) = load(&args)?;
+    let (scene, bytes, film_at) = load(&args)?;
     let parse_time = start.elapsed();
     let sampling = Sampling::new(args.samples, args.seed)?;
     if args.explain {
@@ -136,9 +143,18 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             sampling,
             region: part.as_ref().map(|p| p.0),
             precision: args.precision.into(),
+            max_pixels: args.max_pixels,
+            max_memory: args.max_memory.unwrap_or_else(render::default_max_memory),
             ..RenderOptions::default()
         },
-    )?;
+    )
+    .map_err(|e| match (&e, &film_at) {
+        // The whole film is too large, and its size came from the file: say where.
+        (RenderError::TooManyPixels { .. }, Some(at)) if part.is_none() => {
+            anyhow::anyhow!("{at}: film_resolution: {e}")
+        }
+        _ => e.into(),
+    })?;
     if let Some(bar) = bar {
         bar.finish_and_clear();
     }
@@ -183,9 +199,9 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
 
 /// The scene file's scene (warnings on stderr) and the bytes it was read from (a part file's
 /// fingerprint is taken from them), or the demo (no bytes).
-fn load(args: &Args) -> anyhow::Result<(Scene, Option<Vec<u8>>)> {
+fn load(args: &Args) -> anyhow::Result<(Scene, Option<Vec<u8>>, Option<Position>)> {
     let Some(path) = &args.scene else {
-        return Ok((demo::scene(), None));
+        return Ok((demo::scene(), None, None));
     };
     let bytes = parse::read_bytes(path)?;
     let parsed = parse::parse_bytes(
@@ -198,7 +214,7 @@ fn load(args: &Args) -> anyhow::Result<(Scene, Option<Vec<u8>>)> {
     for w in &parsed.warnings {
         eprintln!("toolkit: warning: {w}");
     }
-    Ok((parsed.scene, Some(bytes)))
+    Ok((parsed.scene, Some(bytes), parsed.film_at))
 }
 
 /// What identifies the scene in a part file: the scene file's bytes, or the demo.

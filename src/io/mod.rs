@@ -27,5 +27,5 @@ pub use error::ImageIoError;
 pub use format::OutputFormat;
 pub use location::Location;
 pub use read::{DEFAULT_MAX_PIXELS, ReadOptions, read_image, read_image_from_bytes};
-pub use size::{ImageSize, SizeError, parse_size};
+pub use size::{ByteCountError, ImageSize, SizeError, parse_byte_count, parse_size};
 pub use write::{WriteReport, encode_image, write_image};

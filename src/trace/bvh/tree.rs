@@ -132,6 +132,23 @@ impl<R: Real> Bvh<R> {
         self.nodes.len()
     }
 
+    /// An upper bound on the bytes a build over `primitives` primitives holds at its peak, known
+    /// before anything is allocated: the input and the leaf-ordered copy of the primitives, the
+    /// build's references and binary nodes (at most 2n), and the finished hierarchy with as many
+    /// leaves and packs as primitives and as many wide nodes (a tree of n leaves has fewer). The
+    /// real peak is lower (leaves hold up to four primitives); this bound is what a render is
+    /// refused by before it builds (`RenderOptions::max_memory`).
+    pub fn build_bytes_bound(primitives: usize) -> u64 {
+        use std::mem::size_of;
+        let per_primitive = 2 * size_of::<Primitive<R>>()
+            + size_of::<BuildRef<R>>()
+            + 2 * size_of::<Node<R>>()
+            + size_of::<Leaf>()
+            + size_of::<TriangleLanes<R, MAX_LEAF>>()
+            + size_of::<WideNode<R>>();
+        (primitives as u64).saturating_mul(per_primitive as u64)
+    }
+
     /// Bytes held by the nodes, the leaves, their packed triangles and the primitives (what
     /// `--stats` reports per primitive).
     pub fn memory_bytes(&self) -> usize {
@@ -500,6 +517,39 @@ mod tests {
         assert!(hits > 500, "the test must exercise hits: {hits}");
         // The hierarchy must prune: far fewer primitive tests than brute force's 600 per ray.
         assert!(counts.primitive_tests < 3000 * 2 * 600 / 10, "{counts:?}");
+    }
+
+    #[test]
+    fn the_build_bound_is_above_what_a_build_holds() {
+        // f32, per primitive: 2 primitives (80 bytes: a triangle's 3 vertices, 3 optional normals
+        // and its material), a reference (box 24, centroid 12, index 4), 2 binary nodes (box 24,
+        // offset, count), a leaf (8), a pack (144) and a wide node (112).
+        assert_eq!(
+            Bvh::<f32>::build_bytes_bound(1),
+            2 * 80 + 40 + 2 * 32 + 8 + 144 + 112
+        );
+        assert_eq!(std::mem::size_of::<Primitive<f32>>(), 80);
+        assert_eq!(Bvh::<f32>::build_bytes_bound(usize::MAX), u64::MAX);
+        let mut seed = 7;
+        for n in [1, 2, 5, 37, 600] {
+            let bvh = Bvh::from_primitives(random_scene(&mut seed, n));
+            assert!(bvh.memory_bytes() as u64 <= Bvh::<f64>::build_bytes_bound(n));
+        }
+        let mesh = crate::trace::scene::generate::Mesh::icosphere(4);
+        let prims: Vec<Primitive<f32>> = mesh
+            .faces
+            .iter()
+            .map(|f| {
+                Primitive::Triangle(TriangleGeom {
+                    p: f.map(|i| mesh.vertices[i as usize].as_vec3()),
+                    n: None,
+                    material: 0,
+                })
+            })
+            .collect();
+        let n = prims.len();
+        let bvh = Bvh::from_primitives(prims);
+        assert!(bvh.memory_bytes() as u64 <= Bvh::<f32>::build_bytes_bound(n));
     }
 
     #[test]

@@ -11,7 +11,6 @@ use std::path::PathBuf;
 
 use image::{DynamicImage, RgbImage, RgbaImage};
 
-use crate::io::DEFAULT_MAX_PIXELS;
 use crate::trace::film::part::Placement;
 use crate::trace::film::region::Region;
 
@@ -83,7 +82,11 @@ pub enum MergeError {
         height: u32,
     },
     /// A full size beyond the pixel budget.
-    #[error("{}: the full image {width}x{height} is over the limit of {DEFAULT_MAX_PIXELS} pixels", path.display())]
+    #[error(
+        "{}: the full image {width}x{height} is {} pixels, over the limit of {max_pixels} (raise it with --max-pixels)",
+        path.display(),
+        u64::from(*width) * u64::from(*height)
+    )]
     TooLarge {
         /// The part claiming it.
         path: PathBuf,
@@ -91,6 +94,8 @@ pub enum MergeError {
         width: u32,
         /// Full height.
         height: u32,
+        /// The limit.
+        max_pixels: u64,
     },
 }
 
@@ -103,8 +108,8 @@ pub struct Merged {
     pub missing: u64,
 }
 
-/// Assemble `parts` into the full image.
-pub fn merge(parts: &[Part], allow_missing: bool) -> Result<Merged, MergeError> {
+/// Assemble `parts` into the full image, of at most `max_pixels` pixels.
+pub fn merge(parts: &[Part], allow_missing: bool, max_pixels: u64) -> Result<Merged, MergeError> {
     let first = parts.first().ok_or(MergeError::NoParts)?;
     let settings = first.placement.render_settings();
     for p in &parts[1..] {
@@ -123,11 +128,12 @@ pub fn merge(parts: &[Part], allow_missing: bool) -> Result<Merged, MergeError> 
         }
     }
     let (width, height) = first.placement.full;
-    if u64::from(width) * u64::from(height) > DEFAULT_MAX_PIXELS {
+    if u64::from(width) * u64::from(height) > max_pixels {
         return Err(MergeError::TooLarge {
             path: first.path.clone(),
             width,
             height,
+            max_pixels,
         });
     }
     for (i, a) in parts.iter().enumerate() {
@@ -191,6 +197,8 @@ pub fn merge(parts: &[Part], allow_missing: bool) -> Result<Merged, MergeError> 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    const MAX: u64 = crate::io::DEFAULT_MAX_PIXELS;
     use crate::trace::camera::sampling::Sampling;
     use crate::trace::precision::Precision;
 
@@ -221,7 +229,7 @@ mod tests {
             part("b1.png", "0,2,3,4"),
             part("b2.png", "3,2,8,4"),
         ];
-        let m = merge(&parts, false).unwrap();
+        let m = merge(&parts, false, MAX).unwrap();
         assert_eq!(m.missing, 0);
         let img = m.image.as_rgb8().expect("complete merges are RGB");
         assert!(
@@ -232,13 +240,21 @@ mod tests {
 
     #[test]
     fn overlaps_gaps_and_mismatches_are_errors_naming_files() {
-        let e = merge(&[part("a.png", "0,0,8,4"), part("b.png", "0,3,8,6")], false)
-            .unwrap_err()
-            .to_string();
+        let e = merge(
+            &[part("a.png", "0,0,8,4"), part("b.png", "0,3,8,6")],
+            false,
+            MAX,
+        )
+        .unwrap_err()
+        .to_string();
         assert!(e.contains("a.png and b.png overlap in 0,3,8,4"), "{e}");
-        let e = merge(&[part("a.png", "0,0,8,2"), part("c.png", "0,4,8,6")], false)
-            .unwrap_err()
-            .to_string();
+        let e = merge(
+            &[part("a.png", "0,0,8,2"), part("c.png", "0,4,8,6")],
+            false,
+            MAX,
+        )
+        .unwrap_err()
+        .to_string();
         assert!(
             e.contains(
                 "16 of 48 pixels are in no part (all inside 0,2,8,4; the first at x=0, y=2)"
@@ -247,20 +263,32 @@ mod tests {
         );
         let mut other = part("d.png", "0,2,8,6");
         other.placement.samples = 4;
-        let e = merge(&[part("a.png", "0,0,8,2"), other], false)
+        let e = merge(&[part("a.png", "0,0,8,2"), other], false, MAX)
             .unwrap_err()
             .to_string();
         assert!(e.contains("d.png: samples=4 but a.png: samples=1"), "{e}");
         let mut other = part("d.png", "0,2,8,6");
         other.placement.full = (8, 7);
-        let e = merge(&[part("a.png", "0,0,8,2"), other], false).unwrap_err();
+        let e = merge(&[part("a.png", "0,0,8,2"), other], false, MAX).unwrap_err();
         assert!(e.to_string().contains("full=8x7"), "{e}");
-        assert_eq!(merge(&[], false).unwrap_err(), MergeError::NoParts);
+        assert_eq!(merge(&[], false, MAX).unwrap_err(), MergeError::NoParts);
+        // The full 8x6 image is 48 pixels: a limit of 47 refuses it before any pixel is copied.
+        let e = merge(&[part("a.png", "0,0,8,6")], false, 47).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "a.png: the full image 8x6 is 48 pixels, over the limit of 47 (raise it with --max-pixels)"
+        );
+        assert!(merge(&[part("a.png", "0,0,8,6")], false, 48).is_ok());
     }
 
     #[test]
     fn allow_missing_leaves_holes_transparent() {
-        let m = merge(&[part("a.png", "0,0,8,2"), part("c.png", "2,4,8,6")], true).unwrap();
+        let m = merge(
+            &[part("a.png", "0,0,8,2"), part("c.png", "2,4,8,6")],
+            true,
+            MAX,
+        )
+        .unwrap();
         assert_eq!(m.missing, 16 + 4);
         let img = m.image.as_rgba8().unwrap();
         assert_eq!(img.get_pixel(1, 1).0, [1, 1, 7, 255]);

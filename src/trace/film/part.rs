@@ -222,6 +222,22 @@ pub enum PartError {
     /// Writing failed.
     #[error(transparent)]
     Write(#[from] ImageIoError),
+    /// The full image the part belongs to is over the pixel limit.
+    #[error(
+        "{}: the full image {width}x{height} is {} pixels, over the limit of {max_pixels} (raise it with --max-pixels)",
+        path.display(),
+        u64::from(*width) * u64::from(*height)
+    )]
+    TooLarge {
+        /// The part file.
+        path: PathBuf,
+        /// Full width.
+        width: u32,
+        /// Full height.
+        height: u32,
+        /// The limit.
+        max_pixels: u64,
+    },
 }
 
 /// Write `img` (the crop's pixels) as a part file at `path`, atomically.
@@ -244,8 +260,9 @@ pub fn write_part(path: &Path, img: &RgbImage, placement: &Placement) -> Result<
     Ok(())
 }
 
-/// Read a part file: its placement and pixels, checked against each other.
-pub fn read_part(path: &Path) -> Result<(Placement, RgbImage), PartError> {
+/// Read a part file: its placement and pixels, checked against each other. The placement is read
+/// first: a part whose full image is over `max_pixels` is refused before its pixels are decoded.
+pub fn read_part(path: &Path, max_pixels: u64) -> Result<(Placement, RgbImage), PartError> {
     let bytes = std::fs::read(path).map_err(|source| PartError::Read {
         path: path.to_path_buf(),
         source,
@@ -254,8 +271,10 @@ pub fn read_part(path: &Path) -> Result<(Placement, RgbImage), PartError> {
         path: path.to_path_buf(),
         message: e.to_string(),
     };
+    // The pixels (at most the full image's, checked below) and room for the header's chunks.
     let limits = png::Limits {
-        bytes: io::DEFAULT_MAX_PIXELS as usize * 3,
+        bytes: usize::try_from(max_pixels.saturating_mul(3).saturating_add(1 << 20))
+            .unwrap_or(usize::MAX),
     };
     let mut reader = png::Decoder::new_with_limits(BufReader::new(Cursor::new(&bytes)), limits)
         .read_info()
@@ -273,6 +292,15 @@ pub fn read_part(path: &Path) -> Result<(Placement, RgbImage), PartError> {
     };
     let placement = Placement::parse(&text.ok_or_else(|| no_placement(None))?)
         .map_err(|d| no_placement(Some(d)))?;
+    let (full_w, full_h) = placement.full;
+    if u64::from(full_w) * u64::from(full_h) > max_pixels {
+        return Err(PartError::TooLarge {
+            path: path.to_path_buf(),
+            width: full_w,
+            height: full_h,
+            max_pixels,
+        });
+    }
     let layout = |message: String| PartError::Layout {
         path: path.to_path_buf(),
         message,
@@ -300,6 +328,8 @@ pub fn read_part(path: &Path) -> Result<(Placement, RgbImage), PartError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    const MAX: u64 = io::DEFAULT_MAX_PIXELS;
 
     fn placement() -> Placement {
         let crop = Region::new(2, 1, 5, 3, 8, 4).unwrap();
@@ -350,18 +380,26 @@ mod tests {
         let path = dir.path().join("p.png");
         let img = RgbImage::from_fn(3, 2, |x, y| image::Rgb([x as u8, y as u8, 9]));
         write_part(&path, &img, &placement()).unwrap();
-        let (p, back) = read_part(&path).unwrap();
+        let (p, back) = read_part(&path, MAX).unwrap();
         assert_eq!((p, back), (placement(), img.clone()));
+        // The placement's full image is 8x4 = 32 pixels: refused at a limit of 31.
+        let e = read_part(&path, 31).unwrap_err().to_string();
+        assert!(
+            e.ends_with(
+                "the full image 8x4 is 32 pixels, over the limit of 31 (raise it with --max-pixels)"
+            ),
+            "{e}"
+        );
         let plain = dir.path().join("plain.png");
         img.save(&plain).unwrap();
-        let e = read_part(&plain).unwrap_err().to_string();
+        let e = read_part(&plain, MAX).unwrap_err().to_string();
         assert!(e.contains("plain.png: no placement"), "{e}");
-        let e = read_part(&dir.path().join("none.png"))
+        let e = read_part(&dir.path().join("none.png"), MAX)
             .unwrap_err()
             .to_string();
         assert!(e.contains("none.png: cannot read"), "{e}");
         std::fs::write(&plain, b"not a png").unwrap();
-        let e = read_part(&plain).unwrap_err().to_string();
+        let e = read_part(&plain, MAX).unwrap_err().to_string();
         assert!(e.contains("plain.png: not a readable PNG"), "{e}");
     }
 }

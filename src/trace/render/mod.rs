@@ -13,6 +13,7 @@ use std::time::{Duration, Instant};
 use multiversion::multiversion;
 use rayon::prelude::*;
 
+use crate::io::DEFAULT_MAX_PIXELS;
 use crate::project::{Camera, CameraError};
 use crate::trace::bvh::{Bvh, PACKET};
 use crate::trace::camera::sampling::{CENTRE, Sampling};
@@ -46,6 +47,33 @@ pub enum RenderError {
         /// Film height.
         height: u32,
     },
+    /// The image (or the part rendered) has more pixels than allowed.
+    #[error(
+        "a {width}x{height} image is {} pixels, over the limit of {max_pixels} (raise it with --max-pixels)",
+        u64::from(*width) * u64::from(*height)
+    )]
+    TooManyPixels {
+        /// Width of what would be rendered.
+        width: u32,
+        /// Height of what would be rendered.
+        height: u32,
+        /// The limit.
+        max_pixels: u64,
+    },
+    /// The BVH over the scene's primitives could need more memory than allowed.
+    #[error(
+        "{primitives} primitives need up to {} for their BVH, over the limit of {} (raise it with --max-memory)",
+        crate::trace::render::bytes_text(*bytes),
+        crate::trace::render::bytes_text(*max_memory)
+    )]
+    TooMuchMemory {
+        /// Primitives in the scene.
+        primitives: usize,
+        /// The bound on the build's peak ([`Bvh::build_bytes_bound`]).
+        bytes: u64,
+        /// The limit.
+        max_memory: u64,
+    },
     /// The thread pool could not start.
     #[error("cannot start {threads} render threads: {message}")]
     Threads {
@@ -57,7 +85,6 @@ pub enum RenderError {
 }
 
 /// How to render.
-#[derive(Default)]
 pub struct RenderOptions<'a> {
     /// Worker threads; `None` uses rayon's global pool (all cores).
     pub threads: Option<usize>,
@@ -72,6 +99,57 @@ pub struct RenderOptions<'a> {
     /// Trace every ray alone instead of camera rays (and their shadow rays) in 4×4-pixel
     /// packets: the same image and ray counts, for comparing the two.
     pub single_rays: bool,
+    /// Most pixels the rendered region may have (default [`DEFAULT_MAX_PIXELS`], as decoding):
+    /// checked before the film is allocated.
+    pub max_pixels: u64,
+    /// Most bytes the BVH's build may need by [`Bvh::build_bytes_bound`] (default
+    /// [`default_max_memory`]): checked before the build starts.
+    pub max_memory: u64,
+}
+
+impl Default for RenderOptions<'_> {
+    fn default() -> Self {
+        RenderOptions {
+            threads: None,
+            progress: None,
+            sampling: Sampling::default(),
+            region: None,
+            precision: Precision::default(),
+            single_rays: false,
+            max_pixels: DEFAULT_MAX_PIXELS,
+            max_memory: default_max_memory(),
+        }
+    }
+}
+
+/// Three quarters of this machine's memory (`MemTotal` in `/proc/meminfo`), or 16 GiB where that
+/// cannot be read: the default of [`RenderOptions::max_memory`]. The same on every run of one
+/// machine, so whether a scene renders does not depend on what else is running.
+pub fn default_max_memory() -> u64 {
+    const FALLBACK: u64 = 16 << 30;
+    std::fs::read_to_string("/proc/meminfo")
+        .ok()
+        .and_then(|text| mem_total_bytes(&text))
+        .map_or(FALLBACK, |total| total / 4 * 3)
+}
+
+/// `MemTotal` of a `/proc/meminfo` text, in bytes.
+fn mem_total_bytes(meminfo: &str) -> Option<u64> {
+    let line = meminfo.lines().find(|l| l.starts_with("MemTotal:"))?;
+    let mut words = line.split_whitespace().skip(1);
+    let kib: u64 = words.next()?.parse().ok()?;
+    (words.next() == Some("kB")).then_some(kib.saturating_mul(1024))
+}
+
+/// Bytes for people: `1.50 GiB`, `820.00 MiB`, or exact below a MiB (`1056 bytes`).
+pub fn bytes_text(bytes: u64) -> String {
+    const UNITS: [(&str, u64); 3] = [("TiB", 1 << 40), ("GiB", 1 << 30), ("MiB", 1 << 20)];
+    for (unit, size) in UNITS {
+        if bytes >= size {
+            return format!("{:.2} {unit}", bytes as f64 / size as f64);
+        }
+    }
+    format!("{bytes} bytes")
 }
 
 impl std::fmt::Debug for RenderOptions<'_> {
@@ -83,6 +161,8 @@ impl std::fmt::Debug for RenderOptions<'_> {
             .field("region", &self.region)
             .field("precision", &self.precision)
             .field("single_rays", &self.single_rays)
+            .field("max_pixels", &self.max_pixels)
+            .field("max_memory", &self.max_memory)
             .finish()
     }
 }
@@ -127,6 +207,16 @@ pub fn render(scene: &Scene, opts: &RenderOptions<'_>) -> Result<Rendered, Rende
 
 fn render_in<R: Real>(scene: &Scene, opts: &RenderOptions<'_>) -> Result<Rendered, RenderError> {
     scene.validate()?;
+    let region = checked_region(scene, opts)?;
+    let primitives = scene.spheres.len() + scene.triangles.len();
+    let bytes = Bvh::<R>::build_bytes_bound(primitives);
+    if bytes > opts.max_memory {
+        return Err(RenderError::TooMuchMemory {
+            primitives,
+            bytes,
+            max_memory: opts.max_memory,
+        });
+    }
     let start = Instant::now();
     let plan = Plan::new(scene).with_sampling(opts.sampling);
     let plan_time = start.elapsed();
@@ -147,17 +237,6 @@ fn render_in<R: Real>(scene: &Scene, opts: &RenderOptions<'_>) -> Result<Rendere
     let bvh = on_pool(pool.as_ref(), || Bvh::<R>::build(scene));
     let bvh_time = start.elapsed();
     let (w, h) = (scene.film.width, scene.film.height);
-    let region = match opts.region {
-        Some(r) if r.fits(w, h) => r,
-        Some(r) => {
-            return Err(RenderError::Region {
-                region: r,
-                width: w,
-                height: h,
-            });
-        }
-        None => Region::full(w, h),
-    };
     let c = &scene.camera;
     let camera = Camera::course(c.eye, c.view_dir, c.up, c.half_angle_deg, w, h)?;
     let start = Instant::now();
@@ -194,6 +273,31 @@ fn render_in<R: Real>(scene: &Scene, opts: &RenderOptions<'_>) -> Result<Rendere
         bvh_bytes: bvh.memory_bytes(),
         plan,
     })
+}
+
+/// The region `opts` asks for, if it fits the film and its pixels are within the limit.
+fn checked_region(scene: &Scene, opts: &RenderOptions<'_>) -> Result<Region, RenderError> {
+    let (w, h) = (scene.film.width, scene.film.height);
+    let region = match opts.region {
+        Some(r) if r.fits(w, h) => r,
+        Some(r) => {
+            return Err(RenderError::Region {
+                region: r,
+                width: w,
+                height: h,
+            });
+        }
+        None => Region::full(w, h),
+    };
+    let pixels = u64::from(region.width()) * u64::from(region.height());
+    if pixels > opts.max_pixels {
+        return Err(RenderError::TooManyPixels {
+            width: region.width(),
+            height: region.height(),
+            max_pixels: opts.max_pixels,
+        });
+    }
+    Ok(region)
 }
 
 /// `f` run on `pool`, or on rayon's global pool without one.
